@@ -1,0 +1,125 @@
+cmake_minimum_required(VERSION 3.25)
+project(harmex VERSION 0.1.0 DESCRIPTION "Harmonic-function 3D exploration with stereo"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HARMEX_WERROR "Treat warnings as errors" OFF)
+option(HARMEX_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(HARMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HARMEX_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# --- Dependencies: all from Debian packages (scripts/install-deps) -------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(octomap REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(embree 3 REQUIRED)
+
+# octomap 1.9 exports imported targets without include directories; give them one.
+if(TARGET octomap AND NOT TARGET harmex_octomap)
+  add_library(harmex_octomap INTERFACE)
+  target_include_directories(harmex_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(harmex_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+  install(TARGETS harmex_octomap EXPORT harmexTargets)
+endif()
+
+# --- Common flags ----------------------------------------------------------------------
+add_library(harmex_options INTERFACE)
+target_compile_options(harmex_options INTERFACE $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>)
+if(HARMEX_WERROR)
+  target_compile_options(harmex_options INTERFACE $<BUILD_INTERFACE:-Werror>)
+endif()
+if(HARMEX_SANITIZE)
+  target_compile_options(harmex_options INTERFACE
+    $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined>)
+  target_link_options(harmex_options INTERFACE
+    $<BUILD_INTERFACE:-fsanitize=address,undefined>)
+endif()
+install(TARGETS harmex_options EXPORT harmexTargets)
+
+# --- The library: one static library per stage of the loop; the arrows point one way ----
+# core <- map <- field <- plan <- explore;  core <- sim, core <- sense;  io and the CLI on top.
+function(harmex_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB _sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT _sources)
+    # A module with no sources yet is header-only.
+    add_library(harmex_${name} INTERFACE)
+    set(_public INTERFACE)
+  else()
+    add_library(harmex_${name} STATIC ${_sources})
+    set(_public PUBLIC)
+    set_target_properties(harmex_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_include_directories(harmex_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(harmex_${name} PRIVATE harmex_options)
+  endif()
+  add_library(harmex::${name} ALIAS harmex_${name})
+  set_target_properties(harmex_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(harmex_${name}
+    ${_public} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(harmex_${name} ${_public} ${ARG_DEPS})
+  install(TARGETS harmex_${name} EXPORT harmexTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+harmex_module(core DEPS Eigen3::Eigen)
+harmex_module(map DEPS harmex_core harmex_octomap)
+harmex_module(field DEPS harmex_map OpenMP::OpenMP_CXX)
+harmex_module(plan DEPS harmex_field)
+harmex_module(sim DEPS harmex_map embree)
+harmex_module(sense DEPS harmex_core opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
+                         opencv_features2d)
+harmex_module(explore DEPS harmex_plan harmex_sim harmex_sense)
+harmex_module(io DEPS harmex_explore yaml-cpp nlohmann_json::nlohmann_json)
+
+add_library(harmex INTERFACE)
+add_library(harmex::harmex ALIAS harmex)
+target_link_libraries(harmex INTERFACE harmex_core harmex_map harmex_field harmex_plan
+                                       harmex_sim harmex_sense harmex_explore harmex_io)
+install(TARGETS harmex EXPORT harmexTargets)
+install(DIRECTORY include/harmex DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# --- The command-line tool ----------------------------------------------------------------
+file(GLOB HARMEX_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/harmex/*.cpp)
+add_executable(harmex_cli ${HARMEX_APP_SOURCES})
+set_target_properties(harmex_cli PROPERTIES OUTPUT_NAME harmex
+                                            RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_compile_definitions(harmex_cli PRIVATE
+  HARMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HARMEX_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/harmex")
+target_link_libraries(harmex_cli PRIVATE harmex::harmex CLI11::CLI11 harmex_options)
+install(TARGETS harmex_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY worlds DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex)
+install(DIRECTORY scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex USE_SOURCE_PERMISSIONS)
+
+# --- Exported CMake package: find_package(harmex) ---------------------------------------
+install(EXPORT harmexTargets NAMESPACE harmex:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/harmex)
+configure_package_config_file(cmake/harmexConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/harmexConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/harmex)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/harmexConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/harmexConfig.cmake ${PROJECT_BINARY_DIR}/harmexConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/harmex)
+
+# --- Tests and benchmarks ----------------------------------------------------------------------
+if(HARMEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HARMEX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

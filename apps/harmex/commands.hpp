@@ -1,0 +1,27 @@
+// The subcommands of the `harmex` tool, one file each. Each add_*_command registers its
+// subcommand on the app; its callback runs the command and stores the exit code. Library
+// errors (harmex::Error) propagate to main, which prints one line and exits with code 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace harmex::cli {
+
+void add_field_command(CLI::App& app, int& exit_code);
+void add_world_command(CLI::App& app, int& exit_code);
+void add_explore_command(CLI::App& app, int& exit_code);
+void add_bench_command(CLI::App& app, int& exit_code);
+void add_stereo_command(CLI::App& app, int& exit_code);
+
+/// Resolves a world argument: an existing file path, or the name of a shipped world
+/// (`office` -> <worlds dir>/office.yaml). Throws harmex::IoError if neither exists.
+std::string resolve_world(const std::string& name_or_path);
+
+/// The folder of shipped worlds (the source tree's worlds/, or the installed copy).
+std::string worlds_dir();
+
+/// The folder of the plot scripts (scripts/ in the source tree, or the installed copy).
+std::string scripts_dir();
+
+}  // namespace harmex::cli

@@ -1,0 +1,40 @@
+#include <filesystem>
+#include <string>
+
+#include "commands.hpp"
+#include "harmex/core/error.hpp"
+
+namespace harmex::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string first_existing(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::is_directory(a, ec)) return a.string();
+  return b.string();
+}
+}  // namespace
+
+std::string worlds_dir() {
+  return first_existing(fs::path(HARMEX_SOURCE_DIR) / "worlds",
+                        fs::path(HARMEX_INSTALL_DATADIR) / "worlds");
+}
+
+std::string scripts_dir() {
+  return first_existing(fs::path(HARMEX_SOURCE_DIR) / "scripts",
+                        fs::path(HARMEX_INSTALL_DATADIR) / "scripts");
+}
+
+std::string resolve_world(const std::string& name_or_path) {
+  std::error_code ec;
+  if (fs::is_regular_file(name_or_path, ec)) return name_or_path;
+  const fs::path shipped = fs::path(worlds_dir()) / (name_or_path + ".yaml");
+  if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(shipped, ec)) {
+    return shipped.string();
+  }
+  throw IoError(name_or_path + ": no such world file, and no shipped world of that name in " +
+                worlds_dir());
+}
+
+}  // namespace harmex::cli

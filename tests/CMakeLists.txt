@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per module: tests/<module>/*.cpp -> harmex_test_<module>.
+set(HARMEX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The shared real data (octomap, middlebury, euroc)")
+file(GLOB _test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(_dir ${_test_dirs})
+  if(IS_DIRECTORY ${_dir})
+    get_filename_component(_module ${_dir} NAME)
+    file(GLOB _sources CONFIGURE_DEPENDS ${_dir}/*.cpp)
+    if(_sources)
+      add_executable(harmex_test_${_module} ${_sources})
+      target_include_directories(harmex_test_${_module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                                 ${PROJECT_SOURCE_DIR}/src)
+      target_compile_definitions(harmex_test_${_module} PRIVATE
+        HARMEX_SHARED_DATA_DIR="${HARMEX_SHARED_DATA_DIR}"
+        HARMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        HARMEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
+      # A module's tests link only that module (and what it depends on), so each module
+      # builds and tests on its own; tests/apps run the CLI and link everything.
+      if(TARGET harmex_${_module})
+        set(_lib harmex_${_module})
+      else()
+        set(_lib harmex::harmex)
+      endif()
+      target_link_libraries(harmex_test_${_module} PRIVATE ${_lib} GTest::gtest GTest::gtest_main
+                                                           harmex_options)
+      gtest_discover_tests(harmex_test_${_module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()

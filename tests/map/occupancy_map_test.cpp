@@ -1,0 +1,158 @@
+#include "harmex/map/occupancy_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <octomap/OcTree.h>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "harmex/core/error.hpp"
+#include "harmex/map/dense_grid.hpp"
+#include "test_data.hpp"
+
+namespace harmex::map {
+namespace {
+
+// A camera at the origin looking along +x at a wall x = 2.05 (inside the cell [2.0, 2.1)).
+struct PlaneScene {
+  PinholeIntrinsics k = PinholeIntrinsics::from_hfov(32, 24, 40.0);
+  Eigen::Isometry3d pose = camera_pose({0.05, 0.05, 0.05}, 0.0, 0.0);
+  double wall_x = 2.05;
+  DepthImage depth() const {
+    DepthImage d(k.width, k.height);
+    // The plane x = wall_x is at z-depth wall_x - x0 in the optical frame for every pixel.
+    for (float& v : d.depth_m) v = static_cast<float>(wall_x - pose.translation().x());
+    return d;
+  }
+};
+
+TEST(OccupancyMap, DefaultsAreThePapers) {
+  const MapParams p;
+  EXPECT_NEAR(std::log(p.prob_hit / (1 - p.prob_hit)), 0.85, 0.005);      // l_occ
+  EXPECT_NEAR(std::log(p.prob_miss / (1 - p.prob_miss)), -0.405, 0.005);  // l_free
+  OccupancyMap map(p);
+  EXPECT_NEAR(map.tree().getProbHit(), 0.7, 1e-6);
+  EXPECT_NEAR(map.tree().getProbMiss(), 0.4, 1e-6);
+  EXPECT_DOUBLE_EQ(map.tree().getOccupancyThres(), 0.5);
+}
+
+TEST(OccupancyMap, DepthImageOfPlaneMarksPlaneOccupiedFrontFreeBehindUnknown) {
+  MapParams params;
+  params.resolution_m = 0.1;
+  OccupancyMap map(params);
+  PlaneScene scene;
+  const IntegrationStats stats = map.integrate_depth(scene.depth(), scene.k, scene.pose, 10.0);
+  EXPECT_EQ(stats.skipped, 0u);
+  EXPECT_GT(stats.occupied_updates, 0u);
+  EXPECT_GT(stats.free_updates, stats.occupied_updates);
+  EXPECT_EQ(map.integration_ops(), stats.ops());
+  // Along the optical axis: free in front, occupied at the wall, unknown behind.
+  for (double x = 0.15; x < 1.95; x += 0.1) {
+    EXPECT_EQ(map.state_at({x, 0.05, 0.05}), CellState::kFree) << "x=" << x;
+  }
+  EXPECT_EQ(map.state_at({2.05, 0.05, 0.05}), CellState::kOccupied);
+  EXPECT_EQ(map.state_at({2.05, 0.35, 0.25}), CellState::kOccupied);
+  for (double x = 2.15; x < 4.0; x += 0.1) {
+    EXPECT_EQ(map.state_at({x, 0.05, 0.05}), CellState::kUnknown) << "x=" << x;
+  }
+  // Every occupied voxel lies in the wall's cell layer.
+  for (const auto& c : map.occupied_centers()) EXPECT_NEAR(c.x(), 2.05, 1e-4);
+}
+
+TEST(OccupancyMap, BeamsBeyondMaxRangeClearButMarkNothing) {
+  MapParams params;
+  params.resolution_m = 0.1;
+  OccupancyMap map(params);
+  PlaneScene scene;
+  const IntegrationStats stats = map.integrate_depth(scene.depth(), scene.k, scene.pose, 1.0);
+  EXPECT_EQ(stats.occupied_updates, 0u);
+  EXPECT_EQ(map.state_at({0.55, 0.05, 0.05}), CellState::kFree);
+  EXPECT_EQ(map.state_at({2.05, 0.05, 0.05}), CellState::kUnknown);
+  EXPECT_EQ(map.state_at({1.55, 0.05, 0.05}), CellState::kUnknown);
+}
+
+TEST(OccupancyMap, InvalidDepthsAreSkipped) {
+  OccupancyMap map;
+  PinholeIntrinsics k = PinholeIntrinsics::from_hfov(4, 1, 60.0);
+  DepthImage d(4, 1);
+  d.depth_m = {std::numeric_limits<float>::quiet_NaN(), 0.0f,
+               std::numeric_limits<float>::infinity(), -1.0f};
+  const IntegrationStats stats = map.integrate_depth(d, k, camera_pose({0, 0, 0}, 0, 0), 5.0);
+  EXPECT_EQ(stats.rays, 4u);
+  EXPECT_EQ(stats.skipped, 4u);
+  EXPECT_EQ(stats.ops(), 0u);
+  EXPECT_EQ(map.num_leaves(), 0u);
+}
+
+TEST(OccupancyMap, RepeatedHitsSaturateAtClamping) {
+  OccupancyMap map;
+  for (int i = 0; i < 50; ++i) map.integrate_cloud({{1.0, 0.1, 0.1}}, {0.1, 0.1, 0.1}, -1);
+  const auto* node = map.tree().search(1.0, 0.1, 0.1);
+  ASSERT_NE(node, nullptr);
+  EXPECT_NEAR(node->getOccupancy(), MapParams{}.clamp_max, 1e-3);
+}
+
+TEST(OccupancyMap, SaveLoadRoundTripKeepsStates) {
+  MapParams params;
+  params.resolution_m = 0.1;
+  OccupancyMap map(params);
+  PlaneScene scene;
+  map.integrate_depth(scene.depth(), scene.k, scene.pose, 10.0);
+  const auto dir = std::filesystem::temp_directory_path() / "harmex_map_roundtrip";
+  std::filesystem::create_directories(dir);
+  for (const char* ext : {".bt", ".ot"}) {
+    const std::string path = (dir / (std::string("m") + ext)).string();
+    map.save(path);
+    const OccupancyMap back = OccupancyMap::load(path);
+    EXPECT_DOUBLE_EQ(back.resolution_m(), 0.1);
+    const DenseGrid a = extract_grid(map);
+    const DenseGrid b = extract_grid(back);
+    EXPECT_EQ(a.dims(), b.dims());
+    EXPECT_EQ(a.cells(), b.cells()) << ext;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(OccupancyMap, BadInputGivesClearErrors) {
+  EXPECT_THROW(OccupancyMap::load("/nonexistent/map.bt"), IoError);
+  try {
+    OccupancyMap::load("/nonexistent/map.bt");
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/map.bt"), std::string::npos);
+  }
+  MapParams zero;
+  zero.resolution_m = 0.0;
+  EXPECT_THROW(OccupancyMap{zero}, InvalidArgument);
+  OccupancyMap map;
+  Eigen::Isometry3d nan_pose = camera_pose({0, 0, 0}, 0, 0);
+  nan_pose.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  PinholeIntrinsics k = PinholeIntrinsics::from_hfov(4, 3, 60.0);
+  EXPECT_THROW(map.integrate_depth(DepthImage(4, 3), k, nan_pose, 5.0), InvalidArgument);
+  EXPECT_THROW(map.integrate_depth(DepthImage(5, 3), k, camera_pose({0, 0, 0}, 0, 0), 5.0),
+               InvalidArgument);
+  EXPECT_THROW(map.save("/tmp/map.xyz"), IoError);
+}
+
+TEST(OccupancyMap, TruncatedBinaryFileIsAParseError) {
+  const std::string src = harmex::testing::shared_data("octomap/geb079.bt");
+  HARMEX_REQUIRE_FILE(src);
+  const auto path = std::filesystem::temp_directory_path() / "harmex_truncated.bt";
+  {
+    std::ifstream in(src, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  }
+  EXPECT_THROW(OccupancyMap::load(path.string()), ParseError);
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "# Octomap OcTree binary file\nnot really\n";
+  }
+  EXPECT_THROW(OccupancyMap::load(path.string()), ParseError);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace harmex::map
