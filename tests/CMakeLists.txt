@@ -31,3 +31,9 @@ foreach(_dir ${_test_dirs})
     endif()
   endif()
 endforeach()
+
+# The plot scripts' self-test: synthetic run and bench folders through plot_run.py and
+# plot_bench.py, with checks on the PNGs. Debian's python3 (python3-matplotlib, numpy).
+add_test(NAME plot_scripts_selftest
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/selftest_plots.py)
+set_tests_properties(plot_scripts_selftest PROPERTIES TIMEOUT 300)

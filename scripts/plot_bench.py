@@ -1,0 +1,298 @@
+#!/usr/bin/python3
+"""Turns a harmex bench folder into comparison figures, written into it.
+
+usage: plot_bench.py BENCH [--dpi N]
+
+  BENCH/coverage_vs_path.png  surface coverage against path length, one curve per planner:
+                              the mean over seeds with the min-max band, each run's trace
+                              interpolated onto a common path-length axis (a finished run
+                              holds its final coverage); a dot where each run ended. One
+                              panel per world.
+  BENCH/paths_<world>.png     the planners' paths through one world side by side, for the
+                              first seed every planner ran, top view over the occupied
+                              cells, path length and scans in each title (the paper's Fig. 4).
+
+Reads BENCH/runs.csv (columns world, planner, seed, ...) and BENCH/runs/<world>-<planner>-
+<seed>/ run folders. A missing BENCH or runs.csv is a usage error: one line on stderr, exit
+status 2. Runs without trace.csv or path.csv are left out with a warning.
+"""
+
+import glob
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import harmex_plotlib as hp  # noqa: E402
+import matplotlib.colors as mcolors  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+PROG = "plot_bench.py"
+USAGE = "plot_bench.py BENCH [--dpi N]"
+
+
+def main(argv):
+    parser = hp.OneLineArgParser(PROG, USAGE, {"dpi": (int, hp.DPI)})
+    bench, opts = parser.parse(argv)
+    if not os.path.isdir(bench):
+        raise hp.UsageError(f"{bench}: no such bench folder (usage: {USAGE})")
+    runs_csv = os.path.join(bench, "runs.csv")
+    if not os.path.isfile(runs_csv):
+        raise hp.UsageError(f"{runs_csv}: missing; is {bench} a harmex bench folder?")
+    hp.DPI = max(30, opts["dpi"])
+    hp.setup_style()
+    runs = load_runs(bench, runs_csv)
+    if not runs:
+        raise hp.DataError(f"{runs_csv}: no runs listed")
+    worlds = list(dict.fromkeys(r["world"] for r in runs))
+    planners = list(dict.fromkeys(r["planner"] for r in runs))
+    errors = []
+    jobs = [lambda: plot_coverage(bench, runs, worlds, planners)]
+    jobs += [lambda w=w: plot_paths(bench, runs, w, planners) for w in worlds]
+    for job in jobs:
+        try:
+            out = job()
+            if out:
+                print(out)
+        except hp.DataError as e:
+            errors.append(str(e))
+    for e in errors:
+        print(f"{PROG}: {e}", file=sys.stderr)
+    return 2 if errors else 0
+
+
+def seed_key(seed):
+    try:
+        return (0, float(seed), "")
+    except ValueError:
+        return (1, 0.0, seed)
+
+
+def load_runs(bench, runs_csv):
+    """One dict per runs.csv row: world, planner, seed (str), row (all columns), dir."""
+    header, rows = hp.read_table(runs_csv)
+    for col in ("world", "planner", "seed"):
+        if col not in header:
+            raise hp.DataError(f"{runs_csv}: missing column {col}")
+    by_id = None  # (world, planner, seed) -> folder, from the run folders' metrics.json
+    runs = []
+    for r in rows:
+        row = dict(zip(header, (c.strip() for c in r)))
+        w, p, s = row["world"], row["planner"], row["seed"]
+        d = os.path.join(bench, "runs", f"{w}-{p}-{s}")
+        if not os.path.isdir(d):
+            if by_id is None:
+                by_id = {}
+                for mp in glob.glob(os.path.join(bench, "runs", "*", "metrics.json")):
+                    try:
+                        m = hp.load_json(mp)
+                        by_id[(str(m.get("world")), str(m.get("planner")),
+                               str(m.get("seed")))] = os.path.dirname(mp)
+                    except hp.DataError:
+                        pass
+            d = by_id.get((w, p, s))
+            if d is None:
+                hp.warn(PROG, f"no run folder for {w}/{p}/seed {s} under {bench}/runs")
+        metrics = {}
+        if d is not None and os.path.isfile(os.path.join(d, "metrics.json")):
+            metrics = hp.load_json(os.path.join(d, "metrics.json"))
+        runs.append({"world": w, "planner": p, "seed": s, "row": row, "dir": d,
+                     "metrics": metrics if isinstance(metrics, dict) else {}})
+    return runs
+
+
+def value(run, key):
+    """A number from runs.csv, else from the run's metrics.json; NaN if neither has it."""
+    for src in (run["row"], run["metrics"]):
+        v = src.get(key)
+        try:
+            if v is not None and v != "":
+                return float(v)
+        except (TypeError, ValueError):
+            pass
+    return math.nan
+
+
+# ----------------------------------------------------------------------------- coverage
+
+
+def plot_coverage(bench, runs, worlds, planners):
+    n = len(worlds)
+    ncols = min(3, n)
+    nrows = int(math.ceil(n / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(5.6 * ncols + 0.6, 4.4 * nrows + 1.0),
+                             squeeze=False)
+    fig.subplots_adjust(left=0.08 if ncols > 1 else 0.12, right=0.98, wspace=0.22,
+                        hspace=0.42, top=1 - 0.95 / (4.4 * nrows + 1.0),
+                        bottom=0.62 / (4.4 * nrows + 1.0))
+    drew_any = False
+    for wi, world in enumerate(worlds):
+        ax = axes[wi // ncols][wi % ncols]
+        curves = {}
+        for run in runs:
+            if run["world"] != world or run["dir"] is None:
+                continue
+            tr = hp.load_trace(run["dir"], PROG)
+            if tr is None or len(tr["scan"]) == 0 or "surface_fraction" not in tr:
+                continue
+            L = tr["length_m"]
+            cov = hp.as_percent(tr["surface_fraction"])
+            ok = np.isfinite(L) & np.isfinite(cov)
+            if ok.any():
+                curves.setdefault(run["planner"], []).append((L[ok], cov[ok]))
+        lmax = max((c[0][-1] for cs in curves.values() for c in cs), default=0.0)
+        grid = np.linspace(0.0, max(lmax, 1e-6), 400)
+        for planner in planners:
+            if planner not in curves:
+                continue
+            col = hp.planner_colour(planner, planners)
+            ys = []
+            for L, cov in curves[planner]:
+                order = np.argsort(L, kind="stable")
+                L, cov = L[order], cov[order]
+                # After its last scan a run's coverage stays where it ended.
+                ys.append(np.interp(grid, L, cov, left=cov[0], right=cov[-1]))
+            ys = np.asarray(ys)
+            k = len(ys)
+            ax.plot(grid, ys.mean(axis=0), color=col, lw=2.2,
+                    label=f"{planner} (mean of {k} seed{'s' if k != 1 else ''})")
+            if k > 1:
+                ax.fill_between(grid, ys.min(axis=0), ys.max(axis=0), color=col, alpha=0.18,
+                                lw=0)
+            ends = np.array([[L[-1], cov[-1]] for L, cov in curves[planner]])
+            ax.plot(ends[:, 0], ends[:, 1], "o", color=col, markeredgecolor="k",
+                    markeredgewidth=0.6, markersize=5.5, zorder=5)
+            drew_any = True
+        ax.set_title(world)
+        ax.set_xlabel("path length (m)")
+        ax.set_ylabel("surface explored (%)")
+        ax.set_xlim(0, max(lmax, 1.0) * 1.02)
+        ax.set_ylim(0, 104)
+        ax.grid(True, color="0.9", lw=0.8)
+        ax.set_axisbelow(True)
+        if curves:
+            handles, labels = ax.get_legend_handles_labels()
+            handles.append(Patch(facecolor="0.5", alpha=0.25, label="min-max over seeds"))
+            handles.append(Line2D([], [], marker="o", color="0.5", markeredgecolor="k",
+                                  markeredgewidth=0.6, linestyle="none", label="a run ends"))
+            ax.legend(handles=handles, loc="lower right")
+        else:
+            ax.text(0.5, 0.5, "no traces", transform=ax.transAxes, ha="center", va="center",
+                    color="0.4")
+    for wi in range(n, nrows * ncols):
+        axes[wi // ncols][wi % ncols].set_visible(False)
+    if not drew_any:
+        hp.warn(PROG, "no run has a trace.csv with surface_fraction")
+    fig.suptitle("Surface coverage against path length", fontsize=12.5)
+    out = os.path.join(bench, "coverage_vs_path.png")
+    hp.save(fig, out)
+    return out
+
+
+# ----------------------------------------------------------------------------- paths
+
+
+def plot_paths(bench, runs, world, planners):
+    wr = [r for r in runs if r["world"] == world and r["dir"] is not None]
+    if not wr:
+        hp.warn(PROG, f"{world}: no run folders, paths_{world}.png not drawn")
+        return None
+    # The first seed every planner ran; else each planner's first.
+    have = {}
+    for r in wr:
+        have.setdefault(r["planner"], []).append(r)
+    common = set.intersection(*(set(r["seed"] for r in rs) for rs in have.values()))
+    chosen = []
+    for p in planners:
+        if p not in have:
+            continue
+        rs = sorted(have[p], key=lambda r: seed_key(r["seed"]))
+        pick = [r for r in rs if r["seed"] in common] if common else rs
+        pick = sorted(pick, key=lambda r: seed_key(r["seed"]))[0]
+        chosen.append(pick)
+    if common:
+        seed_note = f"seed {sorted(common, key=seed_key)[0]}"
+    else:
+        seed_note = "first seed of each planner"
+
+    data = []
+    for r in chosen:
+        path = hp.load_path(r["dir"], PROG)
+        cloud = hp.load_cloud(r["dir"], PROG)
+        data.append((r, path, cloud))
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for r, path, cloud in data:
+        l, h = hp.bounds_of(r["metrics"], cloud, path)
+        lo, hi = np.minimum(lo, l), np.maximum(hi, h)
+    cell = value(chosen[0], "resolution_m")
+    cell = cell if math.isfinite(cell) and cell > 0 else 0.2
+    ext = hi - lo
+    pad = max(cell, 0.02 * float(max(ext[0], ext[1])))
+    pw_m, ph_m = ext[0] + 2 * pad, ext[1] + 2 * pad
+    lmax = max([float(p["length_m"][-1]) for _, p, _ in data
+                if p is not None and len(p["length_m"])] or [1e-6])
+    norm = mcolors.Normalize(0.0, max(lmax, 1e-6))
+
+    # Panels side by side like Fig. 4 (a), (b); a world much wider than deep would make
+    # them flat strips, so those are stacked in a column instead.
+    n = len(data)
+    gap_x, gap_y = 0.75, 0.95
+    s_row = min((13.5 - gap_x * (n - 1)) / (n * pw_m), 6.0 / ph_m, 6.0 / pw_m)
+    s_col = min(9.0 / pw_m, (10.5 - gap_y * (n - 1)) / (n * ph_m), 6.0 / ph_m)
+    if s_row * ph_m >= 2.8 or s_row >= s_col:
+        s, ncols, nrows = s_row, n, 1
+    else:
+        s, ncols, nrows = s_col, 1, n
+    pw, ph = pw_m * s, ph_m * s
+    left, right, top, bottom = 0.75, 1.3, 1.05, 0.95
+    fig_w = left + ncols * pw + (ncols - 1) * gap_x + right
+    fig_h = top + nrows * ph + (nrows - 1) * gap_y + bottom
+    fig = plt.figure(figsize=(fig_w, fig_h))
+    lc = None
+    for k, (r, path, cloud) in enumerate(data):
+        ci, ri = k % ncols, k // ncols
+        x0 = left + ci * (pw + gap_x)
+        y0 = fig_h - top - (ri + 1) * ph - ri * gap_y
+        ax = fig.add_axes([x0 / fig_w, y0 / fig_h, pw / fig_w, ph / fig_h])
+        hp.draw_occupied(ax, cloud, 0, 1, lo, hi, cell)
+        arrow = hp.arrow_length(lo, hi, cell)
+        lc = hp.draw_path(ax, path, 0, 1, norm, arrow) or lc
+        hp.set_limits(ax, lo, hi, 0, 1, pad)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        L = value(r, "path_length_m")
+        scans = value(r, "scans")
+        cov = value(r, "explored_surface_fraction")
+        term = r["row"].get("termination") or r["metrics"].get("termination") or "?"
+        title = f"{r['planner']}" + (f" (seed {r['seed']})" if not common else "")
+        scan_text = hp.plural(None if math.isnan(scans) else scans, "scan")
+        title += f"\n{hp.fmt_num(L, ' m')},  {scan_text}"
+        if math.isfinite(cov):
+            title += f",  {hp.fmt_percent(hp.as_percent([cov])[0])} surface"
+        title += f",  {term}"
+        ax.set_title(title, color=hp.planner_colour(r["planner"], planners), fontsize=10.5)
+    if lc is not None:
+        cax = fig.add_axes([(fig_w - right + 0.3) / fig_w,
+                            (fig_h - top - nrows * ph - (nrows - 1) * gap_y) / fig_h,
+                            0.16 / fig_w, (nrows * ph + (nrows - 1) * gap_y) / fig_h])
+        fig.colorbar(lc, cax=cax, label="path length (m)")
+    fig.legend(handles=hp.path_legend_handles(any(len(c) for _, _, c in data)),
+               loc="lower center", ncol=5, bbox_to_anchor=(0.5, 0.01), frameon=False)
+    fig.suptitle(f"{world}  —  paths of {n} planner{'s' if n != 1 else ''}, {seed_note}, "
+                 "top view", fontsize=12.5, y=1 - 0.18 / fig_h, va="top")
+    out = os.path.join(bench, f"paths_{safe_name(world)}.png")
+    hp.save(fig, out)
+    return out
+
+
+def safe_name(s):
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in s)
+
+
+if __name__ == "__main__":
+    sys.exit(hp.run_main(PROG, main, sys.argv[1:]))
