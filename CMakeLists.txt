@@ -27,6 +27,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(embree 3 REQUIRED)
+find_package(Ceres REQUIRED)
 
 # octomap 1.9 exports imported targets without include directories; give them one.
 if(TARGET octomap AND NOT TARGET harmex_octomap)
@@ -82,7 +83,7 @@ harmex_module(field DEPS harmex_map OpenMP::OpenMP_CXX)
 harmex_module(plan DEPS harmex_field)
 harmex_module(sim DEPS harmex_map embree)
 harmex_module(sense DEPS harmex_core opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
-                         opencv_features2d)
+                         opencv_features2d Ceres::ceres)
 harmex_module(explore DEPS harmex_plan harmex_sim harmex_sense)
 harmex_module(io DEPS harmex_explore yaml-cpp nlohmann_json::nlohmann_json)
 
