@@ -1,0 +1,147 @@
+// `harmex world check` and `harmex world render` as a user runs them: exit codes, what they
+// print, and the PNG they write.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun harmex(const std::string& args) {
+  const std::string cmd = std::string(HARMEX_BINARY_DIR) + "/bin/harmex " + args + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+class WorldCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(std::string(HARMEX_BINARY_DIR) + "/bin/harmex"))
+        << "build the harmex CLI first";
+    dir_ = fs::temp_directory_path() /
+           ("harmex_world_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  fs::path dir_;
+};
+
+TEST_F(WorldCli, CheckPrintsTheSizesOfEveryShippedWorld) {
+  const CliRun r = harmex("world check paper_room");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("51 x 51 x 51 = 132651"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reachable free      113140 cells"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("observable surface"), std::string::npos) << r.output;
+  for (const auto& entry : fs::directory_iterator(fs::path(HARMEX_SOURCE_DIR) / "worlds")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const CliRun w = harmex("world check " + entry.path().string());
+    EXPECT_EQ(w.exit_code, 0) << entry.path() << ": " << w.output;
+    EXPECT_EQ(w.output.find("Reading"), std::string::npos) << "OctoMap chatter: " << w.output;
+  }
+}
+
+TEST_F(WorldCli, BadWorldsExitTwoWithOneLineNamingTheKey) {
+  const std::string base =
+      "resolution_m: 0.2\nbounds: {min: [0, 0, 0], max: [4, 4, 4]}\nsolids: []\n";
+  struct Case {
+    std::string text, expected;
+  };
+  for (const Case& c :
+       {Case{base + "start: {position: [1.1, 1.1, 1.1]}\ncamera: {hfov_deg: -3}\n",
+             "camera.hfov_deg: expected a number in (0, 180), got -3"},
+        Case{base + "start: {position: [1.1, 1.1, 1.1]}\nstrat: 1\n", "strat: unknown key"},
+        Case{base + "start: {position: [9, 1.1, 1.1]}\n", "start.position"},
+        Case{"resolution_m: -1\nbounds: {min: [0, 0, 0], max: [4, 4, 4]}\nsolids: []\n"
+             "start: {position: [1.1, 1.1, 1.1]}\n",
+             "resolution_m: expected a positive number"},
+        Case{base + "start: {position: [1.1, .nan, 1.1]}\n", "start.position[1]"},
+        Case{"resolution_m: 0.2\nbounds: {min: [0, 0, 0], max: [4, 0, 4]}\nsolids: []\n"
+             "start: {position: [1.1, 1.1, 1.1]}\n",
+             "bounds: expected min < max"},
+        Case{"resolution_m: 0.2\nbounds: {min: [0, 0, 0], max: [4, 4, 4]}\n"
+             "solids:\n  - octomap: {file: none.bt}\nstart: {position: [1.1, 1.1, 1.1]}\n",
+             "solids[0].octomap.file: no such file"},
+        // OctoMap prints while it reads; the error must still be one line.
+        Case{"resolution_m: 0.16\nbounds: {min: [-6.72, -1.6, -0.16], max: [28.16, 1.44, 2.88]}\n"
+             "solids:\n  - octomap: {file: " +
+                 (fs::path(HARMEX_SOURCE_DIR) / "worlds" / "geb079.bt").string() +
+                 "}\nstart: {position: [0.4, -0.08, -0.1]}\n",
+             "start.position"}}) {
+    const std::string path = write("bad.yaml", c.text);
+    const CliRun r = harmex("world check " + path);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << r.output;
+    EXPECT_NE(r.output.find(path + ": " + c.expected), std::string::npos) << r.output;
+  }
+  const CliRun missing = harmex("world check no_such_world");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(count_lines(missing.output), 1) << missing.output;
+}
+
+TEST_F(WorldCli, RenderWritesTheDepthImage) {
+  // From (2.1, 1.1, 1.1) looking along +x, the lower wall's face x = 5.0 is 2.9 m ahead:
+  // z-depth is the same for every pixel on it.
+  const std::string grey = (dir_ / "grey.png").string();
+  CliRun r = harmex("world render paper_room --pose 2.1 1.1 1.1 0 0 --out " + grey);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat g = cv::imread(grey, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(g.cols, 128);
+  ASSERT_EQ(g.rows, 96);
+  ASSERT_EQ(g.type(), CV_8UC1);
+  EXPECT_NEAR(g.at<std::uint8_t>(48, 64), 255.0 * (1.0 - 2.901 / 5.0), 1.0);
+
+  const std::string mm = (dir_ / "mm.png").string();
+  r = harmex("world render paper_room --pose 2.1 1.1 1.1 0 0 --mm --out " + mm);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat m = cv::imread(mm, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(m.type(), CV_16UC1);
+  EXPECT_EQ(m.at<std::uint16_t>(48, 64), 2901);
+  EXPECT_EQ(m.at<std::uint16_t>(60, 70), 2901);
+  // Up and to the left the ray goes through the doorway to the far wall x = 10.0, beyond
+  // max range: reported all the same.
+  EXPECT_EQ(m.at<std::uint16_t>(10, 10), 7901);
+}
+
+TEST_F(WorldCli, RenderRejectsBadPoses) {
+  for (const char* args :
+       {"world render paper_room --pose 1 2 3", "world render paper_room --pose 1 1 1 0 100",
+        "world render paper_room --pose 1 1 1 0 nan", "world render paper_room", "world",
+        "world frobnicate paper_room"}) {
+    const CliRun r = harmex(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << args << ": " << r.output;
+  }
+}
+
+}  // namespace
