@@ -13,6 +13,7 @@ void add_world_command(CLI::App& app, int& exit_code);
 void add_explore_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_stereo_command(CLI::App& app, int& exit_code);
+void add_vo_command(CLI::App& app, int& exit_code);
 
 /// Resolves a world argument: an existing file path, or the name of a shipped world
 /// (`office` -> <worlds dir>/office.yaml). Throws harmex::IoError if neither exists.

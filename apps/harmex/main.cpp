@@ -12,6 +12,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "harmex 0.1.0");
   int exit_code = 0;
   // Each subcommand registers itself here (one line each, one file each under apps/harmex).
+  harmex::cli::add_field_command(app, exit_code);
+  harmex::cli::add_explore_command(app, exit_code);
+  harmex::cli::add_bench_command(app, exit_code);
+  harmex::cli::add_stereo_command(app, exit_code);
+  harmex::cli::add_world_command(app, exit_code);
+  harmex::cli::add_vo_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

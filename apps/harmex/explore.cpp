@@ -1,0 +1,174 @@
+// `harmex explore`: the paper's loop on a simulated world, with a run folder and report.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "harmex/core/error.hpp"
+#include "harmex/explore/explorer.hpp"
+#include "harmex/explore/sim_depth_source.hpp"
+#include "harmex/io/run_folder.hpp"
+#include "harmex/io/world_file.hpp"
+#include "harmex/sim/depth_camera.hpp"
+#include "harmex/sim/ground_truth.hpp"
+#include "harmex/sim/world.hpp"
+
+namespace harmex::cli {
+
+namespace {
+
+struct ExploreOptions {
+  std::string world = "paper_room";
+  std::string planner = "harmonic";
+  std::uint64_t seed = 0;
+  int max_scans = 1000;
+  double time_limit_s = 0.0;
+  double robot_radius_m = 0.0;
+  bool mode_2d = false;
+  std::string out;
+  bool quiet = false;
+  bool report = false;
+  int snapshot_every = 10;
+};
+
+std::string progress_line(const explore::ExplorationResult& r, double elapsed_s) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << "scans " << std::setw(4) << r.scans << "  frontier "
+    << std::setw(6) << r.frontier_cells_left << "  surface " << std::setw(5)
+    << 100.0 * r.explored_surface_fraction << "%  volume " << std::setw(5)
+    << 100.0 * r.explored_volume_fraction << "%  path " << std::setw(6) << r.path_length_m << " m  "
+    << std::setw(6) << elapsed_s << " s";
+  return s.str();
+}
+
+void print_summary(std::ostream& os, const io::RunInfo& info, const explore::ExplorationResult& r,
+                   const std::string& out) {
+  auto row = [&](const std::string& k, const std::string& v) {
+    os << "  " << std::left << std::setw(28) << k << v << "\n";
+  };
+  std::ostringstream f;
+  auto num = [&](double v, int p) {
+    f.str("");
+    f << std::fixed << std::setprecision(p) << v;
+    return f.str();
+  };
+  os << "harmex explore: " << info.world << ", planner " << info.planner << ", seed " << info.seed
+     << " (" << info.mode << ")\n";
+  row("termination", std::string(explore::to_string(r.termination)) + " (" + r.message + ")");
+  row("path length", num(r.path_length_m, 2) + " m");
+  row("scans", std::to_string(r.scans));
+  row("integration ops", num(static_cast<double>(r.integration_ops) / 1e6, 2) + " x 10^6");
+  row("planning ops", num(static_cast<double>(r.planning_ops) / 1e6, 2) + " x 10^6");
+  row("explored surface", num(100.0 * r.explored_surface_fraction, 2) + " %");
+  row("explored volume", num(100.0 * r.explored_volume_fraction, 2) + " %");
+  row("frontier cells left", std::to_string(r.frontier_cells_left));
+  row("streamline fallbacks", std::to_string(r.fallbacks));
+  row("time (sense/integrate/grid/solve/plan)",
+      num(r.time_s.sense, 2) + " / " + num(r.time_s.integrate, 2) + " / " + num(r.time_s.grid, 2) +
+          " / " + num(r.time_s.solve, 2) + " / " + num(r.time_s.plan, 2) + " s");
+  row("time total", num(r.time_s.total, 2) + " s");
+  row("run folder", out);
+}
+
+int run_explore(const ExploreOptions& o) {
+  const std::string world_file = resolve_world(o.world);
+  sim::WorldSpec spec = io::load_world(world_file);
+  if (o.mode_2d) spec.mode_2d = true;
+  const sim::World world = sim::World::build(spec);
+  const sim::GroundTruth truth(world);
+  sim::DepthCamera camera(world, spec.camera, o.seed);
+  explore::SimDepthSource sensor(camera);
+
+  explore::PlannerConfig pc;
+  pc.intrinsics = spec.camera.intrinsics();
+  pc.max_range_m = spec.camera.max_range_m;
+  pc.seed = o.seed;
+  const auto planner = explore::make_planner(o.planner, pc);
+
+  explore::ExplorerParams params;
+  params.map.resolution_m = spec.resolution_m;
+  params.bounds = spec.bounds;
+  params.scan_spacing_m = spec.scan_spacing_m;
+  params.max_scans = o.max_scans;
+  params.time_limit_s = o.time_limit_s;
+  params.mode_2d = spec.mode_2d;
+  params.robot_radius_m = o.robot_radius_m;
+  params.snapshot_every = o.snapshot_every;
+
+  io::RunInfo info;
+  info.world = spec.name;
+  info.world_file = world_file;
+  info.planner = o.planner;
+  info.mode = spec.mode_2d ? "2d" : "3d";
+  info.seed = o.seed;
+  info.resolution_m = spec.resolution_m;
+  info.bounds = spec.bounds;
+  const std::string out = !o.out.empty() ? o.out
+                                         : "runs/" + spec.name + "-" + o.planner + "-" +
+                                               std::to_string(o.seed) + (spec.mode_2d ? "-2d" : "");
+
+  const bool tty = isatty(STDOUT_FILENO) != 0;
+  explore::ProgressCallback progress;
+  if (!o.quiet) {
+    progress = [tty](const explore::ExplorationResult& r) {
+      const std::string line = progress_line(r, r.time_s.total);
+      if (tty) {
+        std::cout << "\r" << line << std::flush;
+      } else if (r.scans % 10 == 1) {
+        std::cout << line << "\n";
+      }
+    };
+  }
+  explore::Explorer explorer(params, sensor, *planner, [&truth](const map::OccupancyMap& m) {
+    const sim::Coverage c = truth.coverage(m);
+    return explore::CoverageSample{c.surface_fraction, c.volume_fraction};
+  });
+  const explore::ExplorationResult result =
+      explorer.run(spec.start.position, spec.start.yaw_deg, spec.start.pitch_deg, progress);
+  if (!o.quiet && tty) std::cout << "\n";
+  io::write_run_folder(out, info, result);
+  if (!o.quiet) print_summary(std::cout, info, result, out);
+
+  if (o.report) {
+    const std::string script = scripts_dir() + "/plot_run.py";
+    if (!std::filesystem::exists(script)) throw IoError(script + ": plot script not found");
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "'";
+    if (std::system(cmd.c_str()) != 0) throw Error("report: '" + cmd + "' failed");
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_explore_command(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<ExploreOptions>();
+  CLI::App* sub =
+      app.add_subcommand("explore", "Explore a simulated world until no frontier is left");
+  sub->add_option("--world", opts->world, "World file, or the name of a shipped world")
+      ->capture_default_str();
+  sub->add_option("--planner", opts->planner, "harmonic, frontier or nearest-frontier")
+      ->capture_default_str();
+  sub->add_option("--seed", opts->seed, "Seed of every random choice")->capture_default_str();
+  sub->add_option("--max-scans", opts->max_scans, "Stop after this many scans")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--time-limit", opts->time_limit_s, "Stop after this many seconds (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--robot-radius", opts->robot_radius_m, "Inflate obstacles by this (m)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--2d", opts->mode_2d, "Explore the horizontal plane of the start (yaw only)");
+  sub->add_option("--out", opts->out, "Run folder (default runs/<world>-<planner>-<seed>)");
+  sub->add_option("--snapshot-every", opts->snapshot_every,
+                  "Keep a field snapshot every K scans for the report (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--quiet", opts->quiet, "No progress line or summary");
+  sub->add_flag("--report", opts->report, "Draw the report's figures (scripts/plot_run.py)");
+  sub->callback([opts, &exit_code] { exit_code = run_explore(*opts); });
+}
+
+}  // namespace harmex::cli

@@ -1,0 +1,152 @@
+// The exploration loop (paper section II): Scan, Integrate, Boundaries, Solve, Plan path,
+// Move, repeated until no reachable frontier voxel is left. The loop takes a DepthSource
+// (the simulated camera, later the stereo pipeline) and a Planner, and knows nothing of
+// which planner or sensor it runs.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "harmex/core/camera.hpp"
+#include "harmex/explore/planner.hpp"
+#include "harmex/map/dense_grid.hpp"
+#include "harmex/map/occupancy_map.hpp"
+
+namespace harmex::explore {
+
+/// Where depth comes from. capture() is called with the camera's true pose and returns the
+/// depth image and the pose at which it should be integrated (the true pose, or an
+/// estimate from visual odometry).
+class DepthSource {
+ public:
+  virtual ~DepthSource() = default;
+  virtual PinholeIntrinsics intrinsics() const = 0;
+  virtual double max_range_m() const = 0;
+  virtual DepthImage capture(const Eigen::Isometry3d& T_world_camera) = 0;
+};
+
+/// Ground-truth coverage, measured by the caller's simulator against the true world.
+struct CoverageSample {
+  double surface_fraction = 0.0;
+  double volume_fraction = 0.0;
+};
+using CoverageProbe = std::function<CoverageSample(const map::OccupancyMap&)>;
+
+struct ExplorerParams {
+  map::MapParams map;               ///< resolution_m comes from the world
+  Eigen::AlignedBox3d bounds;       ///< the part to explore; cells outside are walls
+  double scan_spacing_m = 0.5;      ///< take a scan every this much path
+  int max_scans = 1000;             ///< stop with `max_scans` after this many scans
+  double time_limit_s = 0.0;        ///< stop with `time_limit` after this long (0: none)
+  bool mode_2d = false;             ///< explore the horizontal plane of the start (Eq. 7)
+  double robot_radius_m = 0.0;      ///< obstacles inflated by this for motion (0: a point)
+  int max_arrivals_per_target = 5;  ///< arrivals at a frontier that stays one before it is
+                                    ///< given up (marked unreachable)
+  double give_up_radius_m = 1.0;    ///< giving up a target gives up the frontier cells
+                                    ///< connected to it within this distance
+  int snapshot_every = 0;           ///< keep a field snapshot every K scans (0: none)
+  void validate() const;
+};
+
+enum class Termination { kComplete, kMaxScans, kTimeLimit, kUnreachableFrontiers };
+const char* to_string(Termination t);
+
+/// One pose along the travelled path.
+struct PathPose {
+  Eigen::Vector3d position;
+  double yaw_deg = 0.0;
+  double pitch_deg = 0.0;
+  bool scan = false;
+  double length_m = 0.0;  ///< cumulative path length at this pose
+};
+
+/// One row per scan, for the coverage plots.
+struct TraceRow {
+  int scan = 0;
+  double length_m = 0.0;
+  std::size_t frontier_cells = 0;
+  double surface_fraction = 0.0;
+  double volume_fraction = 0.0;
+  int solve_iterations = 0;
+  double solve_time_s = 0.0;
+  std::uint64_t planning_ops = 0;
+  std::uint64_t integration_ops = 0;
+};
+
+/// A horizontal slice through the planning grid at a scan, for the field figure (Fig. 2c).
+struct Snapshot {
+  int scan = 0;
+  double z_m = 0.0;
+  Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();
+  double cell_m = 0.0;
+  int nx = 0;
+  int ny = 0;
+  Eigen::Vector3d sensor = Eigen::Vector3d::Zero();
+  std::vector<double> phi;          ///< ny * nx, row-major in y; NaN outside the domain
+  std::vector<std::uint8_t> state;  ///< 0 unknown, 1 free, 2 occupied, 3 frontier
+  std::vector<Eigen::Vector3d> streamline;
+};
+
+/// Per-stage wall time in seconds.
+struct StageTimes {
+  double sense = 0.0;
+  double integrate = 0.0;
+  double grid = 0.0;
+  double solve = 0.0;
+  double plan = 0.0;
+  double total = 0.0;
+};
+
+struct ExplorationResult {
+  Termination termination = Termination::kComplete;
+  std::string message;
+  double path_length_m = 0.0;
+  int scans = 0;
+  int replans = 0;
+  std::uint64_t integration_ops = 0;
+  std::uint64_t planning_ops = 0;
+  double explored_surface_fraction = 0.0;
+  double explored_volume_fraction = 0.0;
+  std::size_t frontier_cells_left = 0;
+  std::size_t unreachable_frontier_cells = 0;
+  int fallbacks = 0;
+  StageTimes time_s;
+  std::vector<PathPose> path;
+  std::vector<TraceRow> trace;
+  std::vector<Snapshot> snapshots;
+  map::OccupancyMap map;
+};
+
+/// Called after every scan with the partial result (for a progress line).
+using ProgressCallback = std::function<void(const ExplorationResult&)>;
+
+/// The planning grid the loop hands a planner: the map over the bounds (a slice at the
+/// sensor's height in 2D), with the unknown cells behind given-up frontiers walled off
+/// (`walled_off`) and obstacles inflated by
+/// the robot radius (never over the sensor's own cell). A sensor cell with no free neighbour
+/// has nowhere to move: its unknown neighbours are walled, so an enclosed start is complete.
+map::DenseGrid planning_grid(const map::OccupancyMap& map, const ExplorerParams& params,
+                             const Eigen::Vector3d& sensor_position,
+                             const std::vector<map::CellIndex>& walled_off);
+
+class Explorer {
+ public:
+  Explorer(const ExplorerParams& params, DepthSource& sensor, Planner& planner,
+           CoverageProbe coverage = {});
+
+  /// Runs from the start pose to termination; always terminates (max_scans bounds it).
+  ExplorationResult run(const Eigen::Vector3d& start_position, double start_yaw_deg,
+                        double start_pitch_deg, const ProgressCallback& progress = {});
+
+ private:
+  ExplorerParams params_;
+  DepthSource& sensor_;
+  Planner& planner_;
+  CoverageProbe coverage_;
+};
+
+}  // namespace harmex::explore

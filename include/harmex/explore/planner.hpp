@@ -1,0 +1,78 @@
+// The planner interface (paper section II, "Plan path"): given the planning grid and the
+// sensor pose, choose where to go next. The exploration loop knows nothing of which
+// planner it runs; harmonic, frontier and nearest-frontier all implement this.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "harmex/core/camera.hpp"
+#include "harmex/map/dense_grid.hpp"
+
+namespace harmex::explore {
+
+/// What a planner sees. The grid covers the exploration bounds; frontier cells the loop has
+/// given up on are already walled off (occupied), and obstacles are inflated by the robot
+/// radius, so a planner treats it as the truth.
+struct PlanRequest {
+  const map::DenseGrid& grid;
+  Eigen::Vector3d sensor_position;
+  double sensor_yaw_deg = 0.0;
+  double sensor_pitch_deg = 0.0;
+};
+
+enum class PlanStatus {
+  kPath,         ///< a path to a frontier (or a view into one) was found
+  kNoFrontier,   ///< no frontier cell is reachable from the sensor: exploration is done
+  kUnreachable,  ///< frontiers exist in the sensor's free space but none could be planned to
+};
+
+const char* to_string(PlanStatus s);
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoFrontier;
+  /// Waypoints in metres from the sensor position to the goal; every segment lies in free
+  /// cells of the request's grid. One point means "stay and look".
+  std::vector<Eigen::Vector3d> path;
+  /// Where the camera looks at the goal: into the unexplored region (unit vector).
+  Eigen::Vector3d goal_view_direction = Eigen::Vector3d::UnitX();
+  /// The frontier cell the path leads to (or the one viewed).
+  std::optional<map::CellIndex> target;
+  std::uint64_t planning_ops = 0;  ///< solver voxel updates, or rays cast, plus expansions
+  int fallbacks = 0;               ///< streamline guard fallbacks (harmonic only)
+  int solve_iterations = 0;
+  double solve_time_s = 0.0;  ///< the field solve (harmonic) or pose scoring (frontier)
+  double plan_time_s = 0.0;   ///< path extraction (streamline, A*)
+  std::string message;
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  virtual PlanResult plan(const PlanRequest& request) = 0;
+  /// The potential phi at a cell of the last request's grid, for the field figure; planners
+  /// without a field return nullopt.
+  virtual std::optional<double> potential_at(const map::CellIndex& /*cell*/) const {
+    return std::nullopt;
+  }
+};
+
+/// What every planner may need to know of the camera and the run.
+struct PlannerConfig {
+  PinholeIntrinsics intrinsics = PinholeIntrinsics::from_hfov(128, 96, 65.0);
+  double max_range_m = 5.0;
+  std::uint64_t seed = 0;
+};
+
+/// The planner names harmex knows: "harmonic", "frontier", "nearest-frontier".
+std::vector<std::string> planner_names();
+
+/// Makes a planner by name; throws InvalidArgument for an unknown name.
+std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerConfig& config);
+
+}  // namespace harmex::explore

@@ -1,0 +1,85 @@
+// Parameters of the harmonic-field solvers (paper section IV-C). Every solver computes the
+// same discrete field: Eq. (8) (Eq. (7) in 2D) at each free cell, with the mirrored
+// Neumann values of Eq. (9) at walls, phi = 0 at frontier cells (Eq. (3)) and phi = 1 at the
+// sensor cell. They differ only in how fast they get there.
+#pragma once
+
+#include <string>
+
+namespace harmex::field {
+
+/// The iterative method.
+enum class SolverType {
+  kGaussSeidel,  ///< the paper's lexicographic Gauss-Seidel: the baseline of every speed figure
+  kSor,          ///< red-black successive over-relaxation, parallel over cores (OpenMP)
+  kMultigrid,    ///< geometric multigrid on the masked domain (the default)
+};
+
+/// "gauss-seidel", "sor", "multigrid".
+const char* to_string(SolverType type);
+/// Parses the names to_string writes; throws InvalidArgument for anything else.
+SolverType parse_solver_type(const std::string& name);
+
+/// When an iterative method stops.
+enum class StopRule {
+  kAuto,              ///< gauss-seidel: the paper's Eq. (10) rule; sor, multigrid: the residual
+  kRelativeResidual,  ///< ||b - A phi|| / ||b|| <= tolerance (equal-accuracy comparisons)
+  kMaxRelativeChange  ///< Eq. (10): max_i |phi_i^k - phi_i^(k-1)| / |phi_i^(k-1)| below
+                      ///< max_relative_change; for gauss-seidel and sor only
+};
+
+const char* to_string(StopRule rule);
+
+/// Krylov acceleration of the multigrid cycle. The mirrored Neumann stencil is not symmetric
+/// (a wall-side cell weighs its one neighbour twice, Eq. (9)), so conjugate gradients do not
+/// apply; GMRES and BiCGStab, with the V-cycle as right preconditioner, do.
+enum class Krylov {
+  kNone,      ///< V-cycles alone, switching to GMRES if a cycle stops contracting
+  kGmres,     ///< restarted GMRES, one V-cycle per iteration (the default)
+  kBiCGStab,  ///< Eigen's BiCGStab, two V-cycles per iteration (GMRES after a breakdown)
+};
+
+/// The multigrid cycle (see src/field/multigrid.cpp for the construction).
+struct MultigridParams {
+  int pre_smoothing = 1;   ///< red-black Gauss-Seidel sweeps before the coarse correction
+  int post_smoothing = 1;  ///< ... and after it
+  /// Relaxation factor of the smoother (1: Gauss-Seidel; slight over-relaxation smooths the
+  /// 3D stencil better: about 8% fewer work units on the room and geb079).
+  double smoother_omega = 1.1;
+  int max_levels = 40;           ///< including the finest
+  int coarsest_max_cells = 150;  ///< coarsen until a level has at most this many unknowns
+  /// Linear (rather than piecewise-constant) interpolation of the coarse correction.
+  bool linear_interpolation = true;
+  Krylov krylov = Krylov::kGmres;
+  int gmres_restart = 20;  ///< Krylov vectors kept before GMRES restarts
+  /// With krylov = kNone: a V-cycle that reduces the residual by less than this factor hands
+  /// the rest of the solve to GMRES (robustness on awkward maps); 1 disables the switch.
+  double switch_to_krylov_above = 0.5;
+
+  /// Throws InvalidArgument naming the field.
+  void validate() const;
+};
+
+struct SolverParams {
+  SolverType type = SolverType::kMultigrid;
+  StopRule stop_rule = StopRule::kAuto;
+  /// Relative residual target ||b - A phi|| / ||b|| (the system in unknown cells only).
+  double tolerance = 1e-6;
+  /// Eq. (10) threshold epsilon_t, the paper's 1e-4 (the gauss-seidel default stop).
+  double max_relative_change = 1e-4;
+  /// Sweeps (gauss-seidel, sor) or cycles / BiCGStab iterations (multigrid); 0: 2,000,000
+  /// sweeps or 200 cycles.
+  int max_iterations = 0;
+  /// SOR relaxation factor in (0, 2); 0: chosen from the domain's size (see sor.cpp).
+  double sor_omega = 0.0;
+  /// OpenMP threads for sor and multigrid; 0: OpenMP's default. gauss-seidel is serial.
+  int threads = 0;
+  MultigridParams multigrid;
+
+  /// Throws InvalidArgument naming the field.
+  void validate() const;
+  /// The stop rule this solver uses once kAuto is resolved.
+  StopRule effective_stop_rule() const;
+};
+
+}  // namespace harmex::field

@@ -1,0 +1,33 @@
+// The files of one exploration run: metrics.json, path.csv, trace.csv, map.bt, cloud.ply
+// and, if kept, the field snapshots under snapshots/ that scripts/plot_run.py draws.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "harmex/explore/explorer.hpp"
+
+namespace harmex::io {
+
+/// What the run was, beside what the explorer measured.
+struct RunInfo {
+  std::string world;
+  std::string world_file;
+  std::string planner;
+  std::string mode = "3d";
+  std::string sensor = "depth";
+  std::uint64_t seed = 0;
+  double resolution_m = 0.0;
+  Eigen::AlignedBox3d bounds;
+};
+
+/// metrics.json's content. Everything but time_s is deterministic for a given seed.
+nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResult& result);
+
+/// Writes the run folder (created if missing). Throws IoError naming the file it failed on.
+void write_run_folder(const std::string& dir, const RunInfo& info,
+                      const explore::ExplorationResult& result);
+
+}  // namespace harmex::io

@@ -1,0 +1,432 @@
+#include "harmex/explore/explorer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <sstream>
+
+#include "harmex/core/error.hpp"
+#include "harmex/map/frontier.hpp"
+
+namespace harmex::explore {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::size_t count_frontier(const map::DenseGrid& grid) { return map::frontier_cells(grid).size(); }
+
+// Where the walk along a planned path ends after at most `budget_m` of travel.
+struct WalkResult {
+  std::vector<Eigen::Vector3d> visited;    // vertices passed, ending at the stop point
+  std::vector<Eigen::Vector3d> remaining;  // the stop point and the vertices still ahead
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // travel direction at the stop
+  double travelled_m = 0.0;
+  bool reached_end = false;
+};
+
+WalkResult walk(const std::vector<Eigen::Vector3d>& path, double budget_m) {
+  WalkResult w;
+  if (path.empty()) {
+    w.reached_end = true;
+    return w;
+  }
+  Eigen::Vector3d here = path.front();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector3d step = path[i] - here;
+    const double len = step.norm();
+    if (len < 1e-12) continue;
+    w.direction = step / len;
+    const double left = budget_m - w.travelled_m;
+    if (len > left + 1e-9 || (len >= left - 1e-9 && i + 1 < path.size())) {
+      // The budget runs out on this segment (or exactly at a vertex before the end).
+      here += step * (std::clamp(left, 0.0, len) / len);
+      w.travelled_m += std::clamp(left, 0.0, len);
+      w.visited.push_back(here);
+      w.remaining.push_back(here);
+      w.remaining.insert(w.remaining.end(), path.begin() + static_cast<std::ptrdiff_t>(i),
+                         path.end());
+      return w;
+    }
+    here = path[i];
+    w.travelled_m += len;
+    w.visited.push_back(here);
+  }
+  w.reached_end = true;
+  if (w.visited.empty()) w.visited.push_back(here);
+  w.remaining = {here};
+  return w;
+}
+
+// A path is still good if every point along it (sampled at under half a cell) lies in a
+// free cell of the new grid.
+bool path_is_free(const map::DenseGrid& grid, const std::vector<Eigen::Vector3d>& path) {
+  const double step = 0.4 * grid.cell_m();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Eigen::Vector3d a = path[i];
+    const Eigen::Vector3d b = i + 1 < path.size() ? path[i + 1] : path[i];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+    for (int k = 0; k <= n; ++k) {
+      const auto c = grid.cell_of(a + (b - a) * (static_cast<double>(k) / n));
+      if (!c || grid.state(*c) != map::CellState::kFree) return false;
+    }
+  }
+  return true;
+}
+
+// Frontier cells 6-connected (4 in 2D) to `seed` through frontier cells, within radius_m.
+std::vector<map::CellIndex> connected_frontier(const map::DenseGrid& grid,
+                                               const map::CellIndex& seed, double radius_m) {
+  std::vector<map::CellIndex> out{seed};
+  std::vector<std::uint8_t> seen(grid.size(), 0);
+  seen[grid.linear(seed)] = 1;
+  const double r2 = std::pow(radius_m / grid.cell_m(), 2);
+  for (std::size_t head = 0; head < out.size(); ++head) {
+    for (int i = 0; i < map::num_face_neighbours(grid); ++i) {
+      const map::CellIndex m = out[head] + map::kFaceNeighbours[i];
+      if (!grid.contains(m) || seen[grid.linear(m)]) continue;
+      seen[grid.linear(m)] = 1;
+      if ((m - seed).squaredNorm() > r2 || !map::is_frontier(grid, m)) continue;
+      out.push_back(m);
+    }
+  }
+  return out;
+}
+
+Snapshot take_snapshot(int scan, const map::DenseGrid& grid, const Eigen::Vector3d& sensor,
+                       const Planner& planner, const std::vector<Eigen::Vector3d>& streamline) {
+  Snapshot s;
+  s.scan = scan;
+  s.cell_m = grid.cell_m();
+  s.nx = grid.nx();
+  s.ny = grid.ny();
+  s.origin_m = grid.origin_m().head<2>();
+  s.sensor = sensor;
+  s.streamline = streamline;
+  const auto cell = grid.cell_of(sensor);
+  const int z = cell ? cell->z() : 0;
+  s.z_m = grid.center(map::CellIndex(0, 0, z)).z();
+  s.phi.resize(static_cast<std::size_t>(s.nx) * s.ny);
+  s.state.resize(s.phi.size());
+  for (int y = 0; y < s.ny; ++y) {
+    for (int x = 0; x < s.nx; ++x) {
+      const map::CellIndex c(x, y, z);
+      const std::size_t i = static_cast<std::size_t>(y) * s.nx + x;
+      const auto phi = planner.potential_at(c);
+      s.phi[i] = phi ? *phi : std::nan("");
+      const map::CellState st = grid.state(c);
+      s.state[i] = map::is_frontier(grid, c) ? 3 : static_cast<std::uint8_t>(st);
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* to_string(Termination t) {
+  switch (t) {
+    case Termination::kComplete:
+      return "complete";
+    case Termination::kMaxScans:
+      return "max_scans";
+    case Termination::kTimeLimit:
+      return "time_limit";
+    case Termination::kUnreachableFrontiers:
+      return "unreachable_frontiers";
+  }
+  return "unknown";
+}
+
+void ExplorerParams::validate() const {
+  map.validate();
+  if (bounds.isEmpty() || !bounds.min().allFinite() || !bounds.max().allFinite()) {
+    throw InvalidArgument("explorer: bounds are empty, inverted or not finite");
+  }
+  if (!(std::isfinite(scan_spacing_m) && scan_spacing_m > 0.0)) {
+    throw InvalidArgument("explorer: scan_spacing_m must be positive");
+  }
+  if (max_scans < 1) throw InvalidArgument("explorer: max_scans must be at least 1");
+  if (!(std::isfinite(time_limit_s) && time_limit_s >= 0.0)) {
+    throw InvalidArgument("explorer: time_limit_s must be >= 0");
+  }
+  if (!(std::isfinite(robot_radius_m) && robot_radius_m >= 0.0)) {
+    throw InvalidArgument("explorer: robot_radius_m must be >= 0");
+  }
+  if (!(std::isfinite(give_up_radius_m) && give_up_radius_m >= 0.0)) {
+    throw InvalidArgument("explorer: give_up_radius_m must be >= 0");
+  }
+  if (max_arrivals_per_target < 1) {
+    throw InvalidArgument("explorer: max_arrivals_per_target must be at least 1");
+  }
+  if (snapshot_every < 0) throw InvalidArgument("explorer: snapshot_every must be >= 0");
+}
+
+map::DenseGrid planning_grid(const map::OccupancyMap& map, const ExplorerParams& params,
+                             const Eigen::Vector3d& sensor_position,
+                             const std::vector<map::CellIndex>& walled_off) {
+  map::GridParams gp;
+  gp.bounds = params.bounds;
+  map::DenseGrid grid = params.mode_2d ? map::extract_slice(map, sensor_position.z(), gp)
+                                       : map::extract_grid(map, gp);
+  for (const auto& c : walled_off) {
+    // Only while still unknown: a later scan from elsewhere may have seen it after all.
+    if (grid.contains(c) && grid.state(c) == map::CellState::kUnknown) {
+      grid.set(c, map::CellState::kOccupied);
+    }
+  }
+  // A sensor whose cell has no free neighbour has nowhere to move: its unknown neighbours
+  // are walls for planning (a start enclosed on all sides is complete after one scan). A
+  // sensor on a frontier with room to move is left to the planner, which looks around.
+  if (const auto sc = grid.cell_of(sensor_position);
+      sc && grid.state(*sc) == map::CellState::kFree) {
+    bool free_neighbour = false;
+    for (int i = 0; i < map::num_face_neighbours(grid); ++i) {
+      free_neighbour |= grid.state(*sc + map::kFaceNeighbours[i]) == map::CellState::kFree;
+    }
+    for (int i = 0; i < map::num_face_neighbours(grid) && !free_neighbour; ++i) {
+      const map::CellIndex m = *sc + map::kFaceNeighbours[i];
+      if (grid.contains(m) && grid.state(m) == map::CellState::kUnknown) {
+        grid.set(m, map::CellState::kOccupied);
+      }
+    }
+  }
+  if (params.robot_radius_m > 0.0) {
+    // Inflate obstacles for motion: free cells within the radius of an occupied cell.
+    const int r = static_cast<int>(std::ceil(params.robot_radius_m / grid.cell_m()));
+    const double r2 = std::pow(params.robot_radius_m / grid.cell_m(), 2);
+    const auto sensor_cell = grid.cell_of(sensor_position);
+    std::vector<std::size_t> inflate;
+    const int rz = grid.is_2d() ? 0 : r;
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      if (grid.state(i) != map::CellState::kFree) continue;
+      const map::CellIndex c = grid.unlinear(i);
+      if (sensor_cell && c == *sensor_cell) continue;
+      bool near = false;
+      for (int dz = -rz; dz <= rz && !near; ++dz)
+        for (int dy = -r; dy <= r && !near; ++dy)
+          for (int dx = -r; dx <= r && !near; ++dx) {
+            if (dx * dx + dy * dy + dz * dz > r2) continue;
+            const map::CellIndex m = c + map::CellIndex(dx, dy, dz);
+            near = grid.contains(m) && grid.state(m) == map::CellState::kOccupied;
+          }
+      if (near) inflate.push_back(i);
+    }
+    for (std::size_t i : inflate) grid.set(i, map::CellState::kOccupied);
+  }
+  return grid;
+}
+
+Explorer::Explorer(const ExplorerParams& params, DepthSource& sensor, Planner& planner,
+                   CoverageProbe coverage)
+    : params_(params), sensor_(sensor), planner_(planner), coverage_(std::move(coverage)) {
+  params_.validate();
+}
+
+ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double start_yaw_deg,
+                                double start_pitch_deg, const ProgressCallback& progress) {
+  if (!start_position.allFinite() || !std::isfinite(start_yaw_deg) ||
+      !std::isfinite(start_pitch_deg)) {
+    throw InvalidArgument("explorer: the start pose has a NaN");
+  }
+  if (!params_.bounds.contains(start_position)) {
+    throw InvalidArgument("explorer: the start position is outside the bounds");
+  }
+  const auto t_start = Clock::now();
+  ExplorationResult r;
+  r.map = map::OccupancyMap(params_.map);
+  const PinholeIntrinsics intrinsics = sensor_.intrinsics();
+  const double max_range = sensor_.max_range_m();
+
+  Eigen::Vector3d position = start_position;
+  double yaw = start_yaw_deg;
+  double pitch = params_.mode_2d ? 0.0 : start_pitch_deg;
+  r.path.push_back({position, yaw, pitch, true, 0.0});
+
+  std::vector<map::CellIndex> walled_off;  // unknown cells treated as solid
+  std::size_t given_up = 0;                // frontier cells given up
+  std::map<std::size_t, int> arrivals;     // frontier cell (linear index) -> arrivals there
+  // The path being followed. It is kept across scans while it stays good (free all along,
+  // its target still a frontier), so the camera goes where it chose to go instead of
+  // dithering between streamlines as the source moves; a path obstructed by newly seen
+  // obstacles is replaced (the discontinuities of the paper's Fig. 4).
+  struct Course {
+    std::vector<Eigen::Vector3d> path;
+    Eigen::Vector3d view = Eigen::Vector3d::UnitX();
+    std::optional<map::CellIndex> target;
+  };
+  std::optional<Course> course;
+  constexpr int kStuckScans = 8;
+  std::deque<Eigen::Vector3d> recent;  // the last scan positions
+
+  while (true) {
+    // Scan and Integrate.
+    const Eigen::Isometry3d pose = camera_pose(position, yaw, pitch);
+    auto t0 = Clock::now();
+    const DepthImage depth = sensor_.capture(pose);
+    r.time_s.sense += seconds_since(t0);
+    t0 = Clock::now();
+    r.map.integrate_depth(depth, intrinsics, pose, max_range);
+    r.time_s.integrate += seconds_since(t0);
+    ++r.scans;
+    r.integration_ops = r.map.integration_ops();
+
+    // Boundaries: the planning grid. Frontier cells reached often enough without being
+    // cleared (e.g. no camera pose can see past them) are walled off, never looped on.
+    t0 = Clock::now();
+    map::DenseGrid grid = planning_grid(r.map, params_, position, walled_off);
+    bool walled_more = false;
+    for (auto& [cell_linear, n] : arrivals) {
+      if (n < params_.max_arrivals_per_target) continue;
+      n = 0;
+      const map::CellIndex c = grid.unlinear(cell_linear);
+      if (!map::is_frontier(grid, c)) continue;
+      // Giving up a frontier cell treats the unknown beyond it as solid: the free cell
+      // stays free (and traversable) but no longer draws the planner.
+      for (const auto& g : connected_frontier(grid, c, params_.give_up_radius_m)) {
+        ++given_up;
+        for (int i = 0; i < map::num_face_neighbours(grid); ++i) {
+          const map::CellIndex m = g + map::kFaceNeighbours[i];
+          if (grid.contains(m) && grid.state(m) == map::CellState::kUnknown) {
+            walled_off.push_back(m);
+          }
+        }
+      }
+      walled_more = true;
+    }
+    if (walled_more) {
+      for (const auto& c : walled_off) {
+        if (grid.state(c) == map::CellState::kUnknown) grid.set(c, map::CellState::kOccupied);
+      }
+    }
+    r.frontier_cells_left = count_frontier(grid);
+    r.unreachable_frontier_cells = given_up;
+    r.time_s.grid += seconds_since(t0);
+
+    if (coverage_) {
+      const CoverageSample cov = coverage_(r.map);
+      r.explored_surface_fraction = cov.surface_fraction;
+      r.explored_volume_fraction = cov.volume_fraction;
+    }
+
+    TraceRow row;
+    row.scan = r.scans;
+    row.length_m = r.path_length_m;
+    row.frontier_cells = r.frontier_cells_left;
+    row.surface_fraction = r.explored_surface_fraction;
+    row.volume_fraction = r.explored_volume_fraction;
+    row.integration_ops = r.integration_ops;
+
+    auto finish = [&](Termination t, std::string msg) {
+      r.termination = t;
+      r.message = std::move(msg);
+      r.trace.push_back(row);
+      r.time_s.total = seconds_since(t_start);
+      if (progress) progress(r);
+    };
+
+    // Solve and Plan.
+    const PlanResult plan = planner_.plan({grid, position, yaw, pitch});
+    ++r.replans;
+    r.planning_ops += plan.planning_ops;
+    r.fallbacks += plan.fallbacks;
+    r.time_s.solve += plan.solve_time_s;
+    r.time_s.plan += plan.plan_time_s;
+    row.solve_iterations = plan.solve_iterations;
+    row.solve_time_s = plan.solve_time_s;
+    row.planning_ops = plan.planning_ops;
+
+    if (params_.snapshot_every > 0 && (r.scans - 1) % params_.snapshot_every == 0) {
+      r.snapshots.push_back(take_snapshot(r.scans, grid, position, planner_, plan.path));
+    }
+
+    if (plan.status == PlanStatus::kNoFrontier) {
+      std::ostringstream msg;
+      if (given_up == 0) {
+        msg << "no reachable frontier voxel is left";
+        if (r.frontier_cells_left > 0) {
+          msg << " (" << r.frontier_cells_left
+              << " frontier cells lie in free space not connected to the sensor)";
+        }
+        finish(Termination::kComplete, msg.str());
+      } else {
+        msg << given_up
+            << " frontier cells could not be cleared from any pose reached and were given up";
+        finish(Termination::kUnreachableFrontiers, msg.str());
+      }
+      return r;
+    }
+    if (plan.status == PlanStatus::kUnreachable) {
+      finish(Termination::kUnreachableFrontiers,
+             "frontiers remain but none can be reached: " + plan.message);
+      r.unreachable_frontier_cells = r.frontier_cells_left;
+      return r;
+    }
+    if (r.scans >= params_.max_scans) {
+      finish(Termination::kMaxScans, "stopped after " + std::to_string(r.scans) + " scans");
+      return r;
+    }
+    if (params_.time_limit_s > 0.0 && seconds_since(t_start) >= params_.time_limit_s) {
+      finish(Termination::kTimeLimit, "stopped after the time limit");
+      return r;
+    }
+    r.trace.push_back(row);
+    r.time_s.total = seconds_since(t_start);
+    if (progress) progress(r);
+
+    // A course that keeps the camera within a cell or two for several scans (a streamline
+    // caught in a corner) is treated as an arrival at its target, so it cannot loop.
+    recent.push_back(position);
+    if (recent.size() > static_cast<std::size_t>(kStuckScans)) recent.pop_front();
+    bool stuck = false;
+    if (course && recent.size() == static_cast<std::size_t>(kStuckScans)) {
+      double spread = 0.0;
+      for (const auto& q : recent) spread = std::max(spread, (q - recent.front()).norm());
+      stuck = spread < 2.0 * grid.cell_m();
+      if (stuck) {
+        if (course->target) ++arrivals[grid.linear(*course->target)];
+        recent.clear();
+      }
+    }
+    const bool keep_course = !stuck && course && course->path.size() > 1 &&
+                             path_is_free(grid, course->path) &&
+                             (!course->target || map::is_frontier(grid, *course->target));
+    if (!keep_course) course = Course{plan.path, plan.goal_view_direction, plan.target};
+
+    // Move along the path to the next scan pose.
+    const WalkResult w = walk(course->path, params_.scan_spacing_m);
+    Eigen::Vector3d prev = position;
+    for (std::size_t i = 0; i < w.visited.size(); ++i) {
+      Eigen::Vector3d p = w.visited[i];
+      if (params_.mode_2d) p.z() = start_position.z();
+      r.path_length_m += (p - prev).norm();
+      prev = p;
+      if (i + 1 < w.visited.size()) {
+        double y = yaw, pt = pitch;
+        const Eigen::Vector3d d = w.visited[i + 1] - p;
+        if (d.norm() > 1e-9) view_angles(d, y, pt);
+        r.path.push_back({p, y, params_.mode_2d ? 0.0 : pt, false, r.path_length_m});
+      }
+    }
+    position = prev;
+    // At the path's end look into the unknown; on the way, along the path.
+    Eigen::Vector3d look = w.reached_end ? course->view : w.direction;
+    if (params_.mode_2d) look.z() = 0.0;
+    if (look.norm() > 1e-9) view_angles(look, yaw, pitch);
+    if (params_.mode_2d) pitch = 0.0;
+    r.path.push_back({position, yaw, pitch, true, r.path_length_m});
+    if (w.reached_end) {
+      if (course->target) ++arrivals[grid.linear(*course->target)];
+      course.reset();
+    } else {
+      course->path = w.remaining;
+    }
+  }
+}
+
+}  // namespace harmex::explore

@@ -1,0 +1,215 @@
+#include "harmex/field/harmonic_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "harmex/core/error.hpp"
+#include "harmex/map/frontier.hpp"
+
+namespace harmex::field {
+
+const char* to_string(CellRole role) {
+  switch (role) {
+    case CellRole::kWall:
+      return "wall";
+    case CellRole::kUnknown:
+      return "unknown";
+    case CellRole::kInterior:
+      return "interior";
+    case CellRole::kFrontier:
+      return "frontier";
+    case CellRole::kSource:
+      return "source";
+  }
+  return "?";
+}
+
+HarmonicField::HarmonicField(const Eigen::Vector3i& dims, const Eigen::Vector3d& origin_m,
+                             double cell_m)
+    : dims_(dims), origin_m_(origin_m), cell_m_(cell_m) {
+  if ((dims.array() <= 0).any()) throw InvalidArgument("HarmonicField: dims must be positive");
+  if (!(std::isfinite(cell_m) && cell_m > 0.0)) {
+    throw InvalidArgument("HarmonicField: cell size must be positive, got " +
+                          std::to_string(cell_m));
+  }
+  if (!origin_m.allFinite()) throw InvalidArgument("HarmonicField: origin has a NaN");
+  const std::size_t n = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
+  roles_.assign(n, CellRole::kUnknown);
+  phi_.assign(n, 0.0);
+}
+
+HarmonicField::HarmonicField(const map::DenseGrid& grid)
+    : HarmonicField(grid.dims(), grid.origin_m(), grid.cell_m()) {}
+
+bool HarmonicField::same_geometry(const map::DenseGrid& grid) const {
+  return dims_ == grid.dims() && cell_m_ == grid.cell_m() &&
+         (origin_m_ - grid.origin_m()).cwiseAbs().maxCoeff() <= 1e-9 * cell_m_;
+}
+
+map::CellIndex HarmonicField::unlinear(std::size_t i) const {
+  const auto nx = static_cast<std::size_t>(dims_.x());
+  const auto ny = static_cast<std::size_t>(dims_.y());
+  return {static_cast<int>(i % nx), static_cast<int>((i / nx) % ny),
+          static_cast<int>(i / (nx * ny))};
+}
+
+std::optional<map::CellIndex> HarmonicField::cell_of(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d f = (p - origin_m_) / cell_m_;
+  if (!f.allFinite()) return std::nullopt;
+  const map::CellIndex c(static_cast<int>(std::floor(f.x())), static_cast<int>(std::floor(f.y())),
+                         static_cast<int>(std::floor(f.z())));
+  if (!contains(c)) return std::nullopt;
+  return c;
+}
+
+void HarmonicField::set(const map::CellIndex& c, CellRole role, double phi) {
+  const std::size_t i = linear(c);
+  roles_[i] = role;
+  phi_[i] = phi;
+}
+
+std::size_t HarmonicField::count(CellRole role) const {
+  return static_cast<std::size_t>(std::count(roles_.begin(), roles_.end(), role));
+}
+
+double HarmonicField::stencil_average(const map::CellIndex& c) const {
+  const int axes = is_2d() ? 2 : 3;
+  double sum = 0.0;
+  double weight = 0.0;
+  for (int a = 0; a < axes; ++a) {
+    const map::CellIndex p = c + map::kFaceNeighbours[2 * a];
+    const map::CellIndex m = c + map::kFaceNeighbours[2 * a + 1];
+    const bool hp = in_domain(role(p));
+    const bool hm = in_domain(role(m));
+    if (hp && hm) {
+      sum += phi(p) + phi(m);
+    } else if (hp) {
+      sum += 2.0 * phi(p);  // Eq. (9): the missing neighbour mirrors this one
+    } else if (hm) {
+      sum += 2.0 * phi(m);
+    } else {
+      continue;  // both missing: the axis drops out of the average
+    }
+    weight += 2.0;
+  }
+  return weight > 0.0 ? sum / weight : std::numeric_limits<double>::quiet_NaN();
+}
+
+Eigen::Vector3d HarmonicField::cell_gradient(const map::CellIndex& c) const {
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  const int axes = is_2d() ? 2 : 3;
+  const double v = phi(c);
+  for (int a = 0; a < axes; ++a) {
+    const map::CellIndex p = c + map::kFaceNeighbours[2 * a];
+    const map::CellIndex m = c + map::kFaceNeighbours[2 * a + 1];
+    const CellRole rp = role(p);
+    const CellRole rm = role(m);
+    const bool hp = in_domain(rp);
+    const bool hm = in_domain(rm);
+    if (hp && hm) {
+      g[a] = (phi(p) - phi(m)) / (2.0 * cell_m_);
+    } else if (hp && rm == CellRole::kUnknown) {
+      g[a] = (phi(p) - v) / cell_m_;  // open toward unknown space: one-sided
+    } else if (hm && rp == CellRole::kUnknown) {
+      g[a] = (v - phi(m)) / cell_m_;
+    }
+    // Otherwise a wall on one side mirrors the other (Eq. (9)): zero normal derivative.
+  }
+  return g;
+}
+
+namespace {
+
+// The 2x2x2 block of cell centres around p, its trilinear weights, and which of its corners
+// are domain cells connected to p's own cell within the block.
+struct Block {
+  map::CellIndex base;  // corner (0,0,0)
+  double w[8];
+  bool use[8];
+};
+
+bool make_block(const HarmonicField& f, const Eigen::Vector3d& p, Block& b) {
+  const Eigen::Vector3d u = (p - f.origin_m()) / f.cell_m();
+  if (!u.allFinite()) return false;
+  const map::CellIndex own(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+                           static_cast<int>(std::floor(u.z())));
+  if (!f.contains(own) || !in_domain(f.role(own))) return false;
+  Eigen::Vector3d t;
+  for (int a = 0; a < 3; ++a) {
+    const double s = u[a] - 0.5;
+    b.base[a] = static_cast<int>(std::floor(s));
+    t[a] = s - b.base[a];
+  }
+  const bool flat = f.is_2d();
+  if (flat) {
+    b.base.z() = 0;
+    t.z() = 0.0;
+  }
+  bool ok[8];
+  for (int k = 0; k < 8; ++k) {
+    const map::CellIndex c = b.base + map::CellIndex(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    const double wx = (k & 1) ? t.x() : 1.0 - t.x();
+    const double wy = (k & 2) ? t.y() : 1.0 - t.y();
+    const double wz = (k & 4) ? t.z() : 1.0 - t.z();
+    b.w[k] = wx * wy * wz;
+    ok[k] = !(flat && (k & 4)) && in_domain(f.role(c));
+    b.use[k] = false;
+  }
+  // Flood from p's own corner through face-adjacent corners (one bit apart), so a cell across
+  // a wall's edge or corner does not leak into the interpolation.
+  const map::CellIndex d = own - b.base;
+  const int start = d.x() | (d.y() << 1) | (d.z() << 2);
+  int stack[8];
+  int top = 0;
+  stack[top++] = start;
+  b.use[start] = true;
+  while (top > 0) {
+    const int k = stack[--top];
+    for (int bit = 0; bit < 3; ++bit) {
+      const int m = k ^ (1 << bit);
+      if (ok[m] && !b.use[m]) {
+        b.use[m] = true;
+        stack[top++] = m;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<HarmonicField::Sample> HarmonicField::sample(const Eigen::Vector3d& p) const {
+  Block b;
+  if (!make_block(*this, p, b)) return std::nullopt;
+  Sample s;
+  double wsum = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    if (!b.use[k]) continue;
+    const map::CellIndex c = b.base + map::CellIndex(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    const double v = phi(c);
+    s.value += b.w[k] * v;
+    s.gradient += b.w[k] * cell_gradient(c);
+    s.scale = std::max(s.scale, std::abs(v));
+    wsum += b.w[k];
+  }
+  // p's own cell has weight >= 1/8, so wsum is never tiny.
+  s.value /= wsum;
+  s.gradient /= wsum;
+  return s;
+}
+
+std::optional<double> HarmonicField::value(const Eigen::Vector3d& p) const {
+  const auto s = sample(p);
+  if (!s) return std::nullopt;
+  return s->value;
+}
+
+std::optional<Eigen::Vector3d> HarmonicField::gradient(const Eigen::Vector3d& p) const {
+  const auto s = sample(p);
+  if (!s) return std::nullopt;
+  return s->gradient;
+}
+
+}  // namespace harmex::field

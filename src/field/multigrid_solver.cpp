@@ -1,0 +1,300 @@
+// The multigrid solve: GMRES (restarted, right-preconditioned by one V-cycle) by default,
+// V-cycles alone, or Eigen's BiCGStab.
+//
+// Why not CG: the mirrored Neumann stencil is non-symmetric (Eq. (9) weighs a wall cell's
+// neighbour 2, that neighbour weighs it back 1), so CG's optimality and even its convergence
+// are lost. Right preconditioning keeps the true residual ||b - A x|| the quantity the Krylov
+// method minimises (GMRES) or tracks (BiCGStab), so the stop test means the same as for the
+// other solvers. GMRES is the default: on the real maps the V-cycle leaves a few slow,
+// localised modes (dead-end pockets behind narrow channels), which GMRES removes in a few
+// iterations at one cycle each; BiCGStab needs two cycles per iteration and Eigen's broke
+// down on geb079 (it falls back to GMRES); V-cycles alone hand over to GMRES when a cycle
+// contracts less than switch_to_krylov_above.
+#include <Eigen/IterativeLinearSolvers>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "field/multigrid.hpp"
+#include "field/solvers.hpp"
+
+namespace harmex::field::detail {
+class MatrixFreeOperator;
+class MultigridPreconditioner;
+}  // namespace harmex::field::detail
+
+namespace Eigen::internal {
+template <>
+struct traits<harmex::field::detail::MatrixFreeOperator>
+    : public Eigen::internal::traits<Eigen::SparseMatrix<double>> {};
+}  // namespace Eigen::internal
+
+namespace harmex::field::detail {
+
+// A matrix-free wrapper Eigen's iterative solvers accept (Eigen's documented pattern), that
+// counts the entries its products touch.
+class MatrixFreeOperator : public Eigen::EigenBase<MatrixFreeOperator> {
+ public:
+  using Scalar = double;
+  using RealScalar = double;
+  using StorageIndex = int;
+  enum {
+    ColsAtCompileTime = Eigen::Dynamic,
+    MaxColsAtCompileTime = Eigen::Dynamic,
+    IsRowMajor = false
+  };
+
+  MatrixFreeOperator(const Csr& a, double& entries) : a_(&a), entries_(&entries) {}
+  Eigen::Index rows() const { return a_->n; }
+  Eigen::Index cols() const { return a_->n; }
+
+  template <typename Rhs>
+  Eigen::Product<MatrixFreeOperator, Rhs, Eigen::AliasFreeProduct> operator*(
+      const Eigen::MatrixBase<Rhs>& x) const {
+    return Eigen::Product<MatrixFreeOperator, Rhs, Eigen::AliasFreeProduct>(*this, x.derived());
+  }
+
+  /// dst += alpha * A x, without temporaries.
+  template <typename Dest>
+  void apply_add(const Eigen::Ref<const Eigen::VectorXd>& x, Dest& dst, double alpha) const {
+    const Csr& a = *a_;
+    const int* ptr = a.ptr.data();
+    const int* col = a.col.data();
+    const double* w = a.w.data();
+#pragma omp parallel for schedule(static) if (a.n >= kParallelMinRows)
+    for (int i = 0; i < a.n; ++i) {
+      double s = a.diag[i] * x[i];
+      for (int k = ptr[i]; k < ptr[i + 1]; ++k) s -= w[k] * x[col[k]];
+      dst.coeffRef(i) += alpha * s;
+    }
+    *entries_ += a.entries();
+  }
+
+ private:
+  const Csr* a_;
+  double* entries_;
+};
+
+// One V-cycle from a zero guess, as Eigen's preconditioner concept wants it.
+class MultigridPreconditioner {
+ public:
+  MultigridPreconditioner() = default;
+  void set(const Multigrid* mg, double* entries) {
+    mg_ = mg;
+    entries_ = entries;
+  }
+  template <typename M>
+  MultigridPreconditioner& analyzePattern(const M&) {
+    return *this;
+  }
+  template <typename M>
+  MultigridPreconditioner& factorize(const M&) {
+    return *this;
+  }
+  template <typename M>
+  MultigridPreconditioner& compute(const M&) {
+    return *this;
+  }
+  template <typename Rhs>
+  Eigen::VectorXd solve(const Rhs& b) const {
+    Eigen::VectorXd x;
+    const Eigen::VectorXd bb = b;
+    mg_->precondition(bb, x, *entries_);
+    ++applications_;
+    return x;
+  }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+  /// V-cycles applied so far (Eigen's iteration count resets on a BiCGStab restart).
+  int applications() const { return applications_; }
+
+ private:
+  const Multigrid* mg_ = nullptr;
+  double* entries_ = nullptr;
+  mutable int applications_ = 0;
+};
+
+}  // namespace harmex::field::detail
+
+namespace Eigen::internal {
+template <typename Rhs>
+struct generic_product_impl<harmex::field::detail::MatrixFreeOperator, Rhs, SparseShape, DenseShape,
+                            GemvProduct>
+    : generic_product_impl_base<
+          harmex::field::detail::MatrixFreeOperator, Rhs,
+          generic_product_impl<harmex::field::detail::MatrixFreeOperator, Rhs>> {
+  using Scalar = typename Product<harmex::field::detail::MatrixFreeOperator, Rhs>::Scalar;
+  template <typename Dest>
+  static void scaleAndAddTo(Dest& dst, const harmex::field::detail::MatrixFreeOperator& lhs,
+                            const Rhs& rhs, const Scalar& alpha) {
+    lhs.apply_add(rhs, dst, alpha);
+  }
+};
+}  // namespace Eigen::internal
+
+namespace harmex::field::detail {
+
+namespace {
+
+// BiCGStab from x; returns the iterations used. Stops on Eigen's recursive residual, then
+// re-checks the true residual and restarts if the two drifted apart.
+int bicgstab(const DomainOperator& op, const Multigrid& mg, double tol, int max_iterations,
+             Eigen::VectorXd& x, double& entries, double& true_rel, double& last_change) {
+  MatrixFreeOperator a(op.a, entries);
+  Eigen::BiCGSTAB<MatrixFreeOperator, MultigridPreconditioner> solver;
+  solver.preconditioner().set(&mg, &entries);
+  solver.compute(a);
+  int used = 0;
+  Eigen::VectorXd r;
+  for (int attempt = 0; attempt < 4 && used < max_iterations; ++attempt) {
+    solver.setTolerance(tol);
+    solver.setMaxIterations(max_iterations - used);
+    const Eigen::VectorXd before = x;
+    const int apps_before = solver.preconditioner().applications();
+    const Eigen::VectorXd next = solver.solveWithGuess(op.b, x);
+    // Two V-cycles per iteration; counted from the cycles, as Eigen's count restarts.
+    const int its = (solver.preconditioner().applications() - apps_before + 1) / 2;
+    used += its;
+    // Each iteration also does about 12 vector operations over the unknowns.
+    entries += 12.0 * its * op.a.n;
+    if (!next.allFinite()) break;
+    x = next;
+    if (its > 0) last_change = max_relative_change(x, before);
+    true_rel = residual(op.a, op.b, x, r) / op.b_norm;
+    entries += op.a.entries();
+    if (true_rel <= tol || its == 0) break;
+  }
+  return used;
+}
+
+// Restarted GMRES with the V-cycle as right preconditioner (Saad, Iterative Methods for
+// Sparse Linear Systems, Alg. 9.5, storing the preconditioned vectors as in FGMRES). Its
+// residual estimate is the true residual ||b - A x||, so the stop test means what it means
+// for every other solver. Returns the iterations (V-cycles) used.
+int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_iterations,
+          int restart, Eigen::VectorXd& x, double& entries, double& true_rel, double& last_change) {
+  const int n = op.a.n;
+  const double target = tol * op.b_norm;
+  Eigen::VectorXd r;
+  double beta = residual(op.a, op.b, x, r);
+  entries += op.a.entries();
+  int used = 0;
+  const int m_max = std::max(1, std::min(restart, max_iterations));
+  // The Krylov basis and its preconditioned images, allocated once for all restarts.
+  Eigen::MatrixXd v(n, m_max + 1), z(n, m_max);
+  Eigen::MatrixXd h(m_max + 1, m_max);
+  Eigen::VectorXd g(m_max + 1), cs(m_max), sn(m_max), w(n), zt(n), before(n);
+  while (beta > target && used < max_iterations) {
+    const int m = std::min(m_max, max_iterations - used);
+    h.setZero();
+    g.setZero();
+    v.col(0) = r / beta;
+    g[0] = beta;
+    int k = 0;
+    for (int j = 0; j < m; ++j) {
+      mg.precondition(v.col(j), zt, entries);
+      z.col(j) = zt;
+      apply(op.a, zt, w);
+      entries += op.a.entries();
+      for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
+        h(i, j) = w.dot(v.col(i));
+        w -= h(i, j) * v.col(i);
+      }
+      h(j + 1, j) = w.norm();
+      entries += (2.0 * (j + 1) + 3.0) * n;
+      const bool breakdown = !(h(j + 1, j) > 0.0);  // the Krylov space is invariant
+      if (!breakdown) v.col(j + 1) = w / h(j + 1, j);
+      for (int i = 0; i < j; ++i) {  // earlier Givens rotations
+        const double t = cs[i] * h(i, j) + sn[i] * h(i + 1, j);
+        h(i + 1, j) = -sn[i] * h(i, j) + cs[i] * h(i + 1, j);
+        h(i, j) = t;
+      }
+      const double d = std::hypot(h(j, j), h(j + 1, j));
+      cs[j] = d > 0.0 ? h(j, j) / d : 1.0;
+      sn[j] = d > 0.0 ? h(j + 1, j) / d : 0.0;
+      h(j, j) = d;
+      h(j + 1, j) = 0.0;
+      g[j + 1] = -sn[j] * g[j];
+      g[j] = cs[j] * g[j];
+      ++used;
+      k = j + 1;
+      if (std::abs(g[j + 1]) <= target || breakdown) break;
+    }
+    const Eigen::VectorXd y = h.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
+    before = x;
+    x += z.leftCols(k) * y;
+    entries += static_cast<double>(k) * n;
+    last_change = max_relative_change(x, before);
+    beta = residual(op.a, op.b, x, r);
+    entries += op.a.entries() + 2.0 * n;
+    if (!std::isfinite(beta)) break;
+  }
+  true_rel = beta / op.b_norm;
+  return used;
+}
+
+}  // namespace
+
+SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, Eigen::VectorXd& x) {
+  SolverRun run;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Multigrid mg(op, params.multigrid, run.setup_entries);
+  run.setup_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.entries = run.setup_entries;
+  run.levels = mg.levels();
+  const int max_it = default_max_iterations(params);
+  const double tol = params.tolerance;
+
+  Eigen::VectorXd r;
+  double rel = residual(op.a, op.b, x, r) / op.b_norm;
+  run.entries += op.a.entries();
+  run.check_entries += op.a.entries();
+  bool use_krylov = params.multigrid.krylov != Krylov::kNone;
+  Eigen::VectorXd previous;
+  while (!use_krylov && rel > tol && run.iterations < max_it) {
+    previous = x;
+    mg.correct(op.b, r, x, run.entries);
+    ++run.iterations;
+    const double before = rel;
+    rel = residual(op.a, op.b, x, r) / op.b_norm;
+    run.entries += op.a.entries() + 2.0 * op.a.n;  // the residual, the copy and Eq. (10)
+    run.last_change = max_relative_change(x, previous);
+    if (!std::isfinite(rel)) {
+      x = previous;
+      run.status = SolveStatus::kBreakdown;
+      run.message = "multigrid: the residual became NaN or infinite";
+      return run;
+    }
+    if (rel > params.multigrid.switch_to_krylov_above * before && rel > tol) {
+      use_krylov = true;
+      run.message = "multigrid: a V-cycle contracted only " + std::to_string(rel / before) +
+                    "; GMRES took over";
+    }
+  }
+  if (use_krylov && rel > tol && run.iterations < max_it) {
+    double true_rel = rel;
+    if (params.multigrid.krylov == Krylov::kBiCGStab) {
+      run.iterations +=
+          bicgstab(op, mg, tol, max_it - run.iterations, x, run.entries, true_rel, run.last_change);
+    }
+    if (true_rel > tol && run.iterations < max_it) {
+      // GMRES (also after a BiCGStab breakdown, from its last finite iterate).
+      run.iterations += gmres(op, mg, tol, max_it - run.iterations, params.multigrid.gmres_restart,
+                              x, run.entries, true_rel, run.last_change);
+    }
+    rel = true_rel;
+  }
+  if (!std::isfinite(rel)) {
+    run.status = SolveStatus::kBreakdown;
+    run.message = "multigrid: BiCGStab broke down";
+  } else if (rel <= tol) {
+    run.status = SolveStatus::kConverged;
+  } else {
+    run.status = SolveStatus::kMaxIterations;
+  }
+  return run;
+}
+
+}  // namespace harmex::field::detail

@@ -1,0 +1,82 @@
+// Private: the discrete system every solver works on, and the kernels they share.
+//
+// Row i of the system (one per interior cell) is Eq. (8) times its weight sum:
+//   d_i phi_i - sum_j w_ij phi_j = b_i,
+// per axis: two domain neighbours weigh 1 each, one weighs 2 (the mirrored wall value of
+// Eq. (9)), none drops the axis; d_i is the sum of the weights; Dirichlet neighbours move to
+// b_i. The matrix is a non-symmetric M-matrix (a wall-side cell weighs its neighbour 2, the
+// neighbour weighs it 1), irreducibly diagonally dominant, so nonsingular.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "harmex/field/harmonic_field.hpp"
+
+namespace harmex::field::detail {
+
+/// Rows d_i x_i - sum_j w_ij x_j in compressed sparse rows (w_ij > 0 stored).
+struct Csr {
+  int n = 0;
+  std::vector<int> ptr;  // n + 1
+  std::vector<int> col;
+  std::vector<double> w;
+  std::vector<double> diag;
+  std::vector<double> inv_diag;
+  std::vector<std::uint8_t> axis;  ///< per entry, the axis (0..2) the link runs along
+  /// Stencil entries touched by one sweep (diagonal included): the work-unit yardstick.
+  double entries() const { return static_cast<double>(n) + static_cast<double>(col.size()); }
+};
+
+/// A link from an unknown to a Dirichlet cell: its weight, along axis (0..2) toward side
+/// (+1/-1). Multigrid uses the geometry to scale it on coarse levels.
+struct DirichletLink {
+  int row;
+  int axis;
+  int side;
+  double w;
+};
+
+struct DomainOperator {
+  Csr a;
+  std::vector<DirichletLink> dirichlet;  ///< by row
+  Eigen::VectorXd b;
+  std::vector<std::size_t> cell;       ///< field linear index of each unknown (lexicographic)
+  std::vector<Eigen::Vector3i> coord;  ///< cell index of each unknown
+  std::vector<int> red, black;         ///< unknowns by parity of x + y + z
+  double b_norm = 0.0;
+};
+
+/// Assembles the system of a field's roles and Dirichlet values.
+DomainOperator build_operator(const HarmonicField& field);
+
+/// Copies interior phi into x (in unknown order) and back.
+Eigen::VectorXd gather(const DomainOperator& op, const HarmonicField& field);
+void scatter(const DomainOperator& op, const Eigen::VectorXd& x, HarmonicField& field);
+
+/// r = b - A x; returns ||r||_2. Parallel (OpenMP) for large n unless told otherwise (the
+/// serial Gauss-Seidel baseline keeps its checks serial too).
+double residual(const Csr& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x,
+                Eigen::VectorXd& r, bool parallel = true);
+/// y = A x.
+void apply(const Csr& a, const Eigen::VectorXd& x, Eigen::VectorXd& y);
+
+/// One lexicographic Gauss-Seidel sweep; returns the Eq. (10) max relative change (infinite
+/// if a zero value changed).
+double gauss_seidel_sweep(const Csr& a, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+
+/// Relaxes the rows listed (one colour of a red-black ordering: no two are coupled, so the
+/// loop runs in parallel) with factor omega; returns the Eq. (10) max relative change of
+/// these rows when track_change is set (0 otherwise).
+double relax_rows(const Csr& a, const std::vector<int>& rows, const Eigen::VectorXd& b,
+                  Eigen::VectorXd& x, double omega, bool track_change);
+
+/// Eq. (10) between two iterates: max_i |x_i - y_i| / |y_i|.
+double max_relative_change(const Eigen::VectorXd& x, const Eigen::VectorXd& previous);
+
+/// Threshold below which loops stay serial (OpenMP start-up would cost more than the loop).
+inline constexpr int kParallelMinRows = 16384;
+
+}  // namespace harmex::field::detail

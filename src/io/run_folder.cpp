@@ -1,0 +1,168 @@
+#include "harmex/io/run_folder.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+#include "harmex/core/error.hpp"
+
+namespace harmex::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::ofstream open_out(const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw IoError(path.string() + ": cannot open for writing");
+  out << std::setprecision(9);
+  return out;
+}
+
+void check_written(std::ofstream& out, const fs::path& path) {
+  out.flush();
+  if (!out) throw IoError(path.string() + ": write failed");
+}
+
+nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+void write_snapshot(const fs::path& dir, const explore::Snapshot& s, const std::string& mode) {
+  char stem[32];
+  std::snprintf(stem, sizeof stem, "snapshot_%03d", s.scan);
+  {
+    nlohmann::json meta = {
+        {"scan", s.scan},           {"z_m", s.z_m}, {"origin_m", {s.origin_m.x(), s.origin_m.y()}},
+        {"cell_m", s.cell_m},       {"nx", s.nx},   {"ny", s.ny},
+        {"sensor", vec3(s.sensor)}, {"mode", mode}};
+    const fs::path p = dir / (std::string(stem) + ".json");
+    auto out = open_out(p);
+    out << meta.dump(2) << "\n";
+    check_written(out, p);
+  }
+  {
+    const fs::path p = dir / (std::string(stem) + "_phi.csv");
+    auto out = open_out(p);
+    out << std::setprecision(17);
+    for (int y = 0; y < s.ny; ++y) {
+      for (int x = 0; x < s.nx; ++x) {
+        const double v = s.phi[static_cast<std::size_t>(y) * s.nx + x];
+        if (x) out << ',';
+        if (std::isnan(v)) {
+          out << "nan";
+        } else {
+          out << v;
+        }
+      }
+      out << '\n';
+    }
+    check_written(out, p);
+  }
+  {
+    const fs::path p = dir / (std::string(stem) + "_state.csv");
+    auto out = open_out(p);
+    for (int y = 0; y < s.ny; ++y) {
+      for (int x = 0; x < s.nx; ++x) {
+        if (x) out << ',';
+        out << static_cast<int>(s.state[static_cast<std::size_t>(y) * s.nx + x]);
+      }
+      out << '\n';
+    }
+    check_written(out, p);
+  }
+  {
+    const fs::path p = dir / (std::string(stem) + "_streamline.csv");
+    auto out = open_out(p);
+    out << "x,y,z\n";
+    for (const auto& q : s.streamline) out << q.x() << ',' << q.y() << ',' << q.z() << '\n';
+    check_written(out, p);
+  }
+}
+
+}  // namespace
+
+nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResult& r) {
+  return {{"world", info.world},
+          {"world_file", info.world_file},
+          {"planner", info.planner},
+          {"seed", info.seed},
+          {"mode", info.mode},
+          {"sensor", info.sensor},
+          {"termination", explore::to_string(r.termination)},
+          {"termination_message", r.message},
+          {"path_length_m", r.path_length_m},
+          {"scans", r.scans},
+          {"replans", r.replans},
+          {"integration_ops", r.integration_ops},
+          {"planning_ops", r.planning_ops},
+          {"explored_surface_fraction", r.explored_surface_fraction},
+          {"explored_volume_fraction", r.explored_volume_fraction},
+          {"frontier_cells_left", r.frontier_cells_left},
+          {"unreachable_frontier_cells", r.unreachable_frontier_cells},
+          {"fallbacks", r.fallbacks},
+          {"resolution_m", info.resolution_m},
+          {"bounds", {{"min", vec3(info.bounds.min())}, {"max", vec3(info.bounds.max())}}},
+          {"time_s",
+           {{"sense", r.time_s.sense},
+            {"integrate", r.time_s.integrate},
+            {"grid", r.time_s.grid},
+            {"solve", r.time_s.solve},
+            {"plan", r.time_s.plan},
+            {"total", r.time_s.total}}}};
+}
+
+void write_run_folder(const std::string& dir_name, const RunInfo& info,
+                      const explore::ExplorationResult& r) {
+  const fs::path dir(dir_name);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(dir_name + ": cannot create the run folder: " + ec.message());
+  {
+    const fs::path p = dir / "metrics.json";
+    auto out = open_out(p);
+    out << metrics_json(info, r).dump(2) << "\n";
+    check_written(out, p);
+  }
+  {
+    const fs::path p = dir / "path.csv";
+    auto out = open_out(p);
+    out << "x,y,z,yaw_deg,pitch_deg,scan,length_m\n";
+    for (const auto& q : r.path) {
+      out << q.position.x() << ',' << q.position.y() << ',' << q.position.z() << ',' << q.yaw_deg
+          << ',' << q.pitch_deg << ',' << (q.scan ? 1 : 0) << ',' << q.length_m << '\n';
+    }
+    check_written(out, p);
+  }
+  {
+    const fs::path p = dir / "trace.csv";
+    auto out = open_out(p);
+    out << "scan,length_m,frontier_cells,surface_fraction,volume_fraction,solve_iterations,"
+           "solve_time_s,planning_ops,integration_ops\n";
+    for (const auto& t : r.trace) {
+      out << t.scan << ',' << t.length_m << ',' << t.frontier_cells << ',' << t.surface_fraction
+          << ',' << t.volume_fraction << ',' << t.solve_iterations << ',' << t.solve_time_s << ','
+          << t.planning_ops << ',' << t.integration_ops << '\n';
+    }
+    check_written(out, p);
+  }
+  r.map.save((dir / "map.bt").string());
+  {
+    const fs::path p = dir / "cloud.ply";
+    const auto centers = r.map.occupied_centers();
+    auto out = open_out(p);
+    out << "ply\nformat ascii 1.0\ncomment harmex occupied cell centres\nelement vertex "
+        << centers.size() << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    out << std::setprecision(7);
+    for (const auto& c : centers) out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
+    check_written(out, p);
+  }
+  if (!r.snapshots.empty()) {
+    const fs::path snaps = dir / "snapshots";
+    fs::create_directories(snaps, ec);
+    if (ec) throw IoError(snaps.string() + ": cannot create: " + ec.message());
+    for (const auto& s : r.snapshots) write_snapshot(snaps, s, info.mode);
+  }
+}
+
+}  // namespace harmex::io

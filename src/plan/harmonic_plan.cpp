@@ -1,0 +1,83 @@
+#include "harmex/plan/harmonic_plan.hpp"
+
+#include <chrono>
+#include <string>
+
+#include "harmex/core/error.hpp"
+#include "harmex/field/solve.hpp"
+#include "harmex/map/frontier.hpp"
+
+namespace harmex::plan {
+
+namespace {
+
+// A tighter solve after a stall: the residual target and Eq. (10)'s threshold by the factor,
+// and more room to iterate.
+field::SolverParams tighten(field::SolverParams p, double factor) {
+  p.tolerance = std::max(p.tolerance * factor, 1e-14);
+  p.max_relative_change = std::max(p.max_relative_change * factor, 1e-14);
+  if (p.max_iterations > 0) p.max_iterations *= 10;
+  return p;
+}
+
+}  // namespace
+
+HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_position,
+                                const field::SolverParams& solver,
+                                const StreamlineParams& streamline,
+                                const field::HarmonicField* warm_start) {
+  solver.validate();
+  streamline.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto cell = grid.cell_of(sensor_position);
+  if (!cell) {
+    throw InvalidArgument("plan: the sensor position (" + std::to_string(sensor_position.x()) +
+                          ", " + std::to_string(sensor_position.y()) + ", " +
+                          std::to_string(sensor_position.z()) + ") is outside the grid");
+  }
+  HarmonicPlan plan;
+  field::SolverParams params = solver;
+  field::HarmonicField warm;
+  if (warm_start) warm = *warm_start;
+  for (int attempt = 0; attempt <= streamline.max_tightenings; ++attempt) {
+    plan.summary =
+        field::solve_harmonic(grid, *cell, params, plan.field, warm.empty() ? nullptr : &warm);
+    ++plan.solves;
+    plan.total_work_units += plan.summary.work_units;
+    plan.voxel_updates += plan.summary.voxel_updates;
+    if (plan.summary.status == field::SolveStatus::kNoFrontier) {
+      plan.streamline = Streamline{};
+      plan.streamline.status = StreamlineStatus::kNoFrontier;
+      plan.streamline.points = {sensor_position};
+      plan.streamline.message = "no frontier is reachable: exploration is complete";
+      break;
+    }
+    if (plan.summary.status == field::SolveStatus::kSensorOnFrontier) {
+      // Already at a frontier: stay, and look into the unknown space next to the sensor.
+      Streamline s;
+      s.status = StreamlineStatus::kReachedFrontier;
+      s.reached_frontier = true;
+      s.points = {sensor_position};
+      s.target_cell = *cell;
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      for (int k = 0; k < map::num_face_neighbours(grid); ++k) {
+        if (grid.state(*cell + map::kFaceNeighbours[k]) == map::CellState::kUnknown) {
+          v += map::kFaceNeighbours[k].cast<double>();
+        }
+      }
+      s.end_view_direction = v.norm() > 0.0 ? v.normalized() : Eigen::Vector3d::UnitX();
+      s.message = "the sensor is at a frontier";
+      plan.streamline = s;
+      break;
+    }
+    plan.streamline = follow_streamline(grid, plan.field, sensor_position, streamline);
+    plan.total_fallbacks += plan.streamline.fallbacks;
+    if (plan.streamline.reached_frontier || attempt == streamline.max_tightenings) break;
+    params = tighten(params, streamline.tighten_factor);
+    warm = plan.field;
+  }
+  plan.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+}  // namespace harmex::plan

@@ -1,0 +1,148 @@
+// The harmex tool as a user meets it: exit codes and one-line errors.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include <utility>
+#include <vector>
+
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun harmex(const std::string& args) {
+  const std::string cmd = std::string(HARMEX_BINARY_DIR) + "/bin/harmex " + args + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("harmex_cli_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(harmex("--help").exit_code, 0);
+  EXPECT_EQ(harmex("--version").exit_code, 0);
+  EXPECT_EQ(harmex("explore --help").exit_code, 0);
+}
+
+TEST(Cli, BadFlagsExitTwoWithOneLine) {
+  for (const char* args : {"", "no-such-command", "explore --max-scans -3",
+                           "explore --no-such-flag", "explore --seed banana"}) {
+    const CliRun r = harmex(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << args << ": " << r.output;
+    EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
+  }
+}
+
+TEST(Cli, BadWorldExitsTwoNamingTheProblem) {
+  const CliRun missing = harmex("explore --world /nonexistent/world.yaml");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("/nonexistent/world.yaml"), std::string::npos);
+  EXPECT_EQ(count_lines(missing.output), 1) << missing.output;
+
+  const auto dir = temp_dir("badworld");
+  const auto path = dir / "typo.yaml";
+  std::ofstream(path) << "name: typo\nresolution_m: 0.2\nbounds: {min: [0,0,0], max: [2,2,2]}\n"
+                         "solids: []\nstart: {position: [1,1,1]}\nscan_spacin_m: 0.5\n";
+  const CliRun typo = harmex("explore --world " + path.string());
+  EXPECT_EQ(typo.exit_code, 2) << typo.output;
+  EXPECT_NE(typo.output.find("scan_spacin_m"), std::string::npos) << typo.output;
+  EXPECT_EQ(count_lines(typo.output), 1) << typo.output;
+
+  const CliRun planner = harmex("explore --planner teleport --quiet --out " + (dir / "x").string());
+  EXPECT_EQ(planner.exit_code, 2) << planner.output;
+  EXPECT_NE(planner.output.find("teleport"), std::string::npos) << planner.output;
+}
+
+}  // namespace
+
+namespace {
+
+const std::string kTinyWorld = std::string(HARMEX_SOURCE_DIR) + "/tests/data/tiny_room.yaml";
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+// Width and height from a PNG's IHDR chunk; {0, 0} if the file is not a PNG.
+std::pair<int, int> png_size(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::array<unsigned char, 24> h{};
+  in.read(reinterpret_cast<char*>(h.data()), h.size());
+  const std::array<unsigned char, 8> magic = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!in || !std::equal(magic.begin(), magic.end(), h.begin())) return {0, 0};
+  auto be32 = [&](int o) { return (h[o] << 24) | (h[o + 1] << 16) | (h[o + 2] << 8) | h[o + 3]; };
+  return {be32(16), be32(20)};
+}
+
+TEST(CliExplore, RunFolderAndSameSeedSameMetrics) {
+  const auto dir = temp_dir("explore");
+  std::vector<nlohmann::json> metrics;
+  for (const char* name : {"a", "b"}) {
+    const CliRun r = harmex("explore --world " + kTinyWorld + " --seed 3 --quiet --out " +
+                            (dir / name).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* f : {"metrics.json", "path.csv", "trace.csv", "map.bt", "cloud.ply"}) {
+      EXPECT_TRUE(std::filesystem::exists(dir / name / f)) << f;
+    }
+    metrics.push_back(read_json(dir / name / "metrics.json"));
+  }
+  EXPECT_EQ(metrics[0]["termination"], "complete");
+  EXPECT_GE(metrics[0]["explored_surface_fraction"].get<double>(), 0.99);
+  for (const char* key : {"time_s"}) {
+    metrics[0].erase(key);
+    metrics[1].erase(key);
+  }
+  EXPECT_EQ(metrics[0], metrics[1]);
+}
+
+TEST(CliExplore, ReportDrawsThePngsOfARealRun) {
+  const auto dir = temp_dir("report");
+  const CliRun r = harmex("explore --world " + kTinyWorld +
+                          " --quiet --report --snapshot-every 4 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"paths.png", "coverage.png"}) {
+    const auto [w, h] = png_size(dir / f);
+    EXPECT_GE(w, 400) << f;
+    EXPECT_GE(h, 300) << f;
+  }
+  int fields = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("field_", 0) == 0 && e.path().extension() == ".png") {
+      ++fields;
+      EXPECT_GE(png_size(e.path()).first, 400) << n;
+    }
+  }
+  EXPECT_GE(fields, 1);
+}
+
+}  // namespace

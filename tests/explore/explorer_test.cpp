@@ -1,0 +1,205 @@
+#include "harmex/explore/explorer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "harmex/core/error.hpp"
+#include "harmex/explore/sim_depth_source.hpp"
+#include "harmex/map/frontier.hpp"
+#include "harmex/sim/depth_camera.hpp"
+#include "harmex/sim/ground_truth.hpp"
+#include "harmex/sim/world.hpp"
+
+namespace harmex::explore {
+namespace {
+
+Eigen::AlignedBox3d box(double x0, double y0, double z0, double x1, double y1, double z1) {
+  return {Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1)};
+}
+
+// A closed room of 4 x 3 x 2 m (0.2 m cells) with a partition wall and a doorway.
+sim::WorldSpec small_world() {
+  sim::WorldSpec w;
+  w.name = "small";
+  w.resolution_m = 0.2;
+  w.bounds = box(0, 0, 0, 4.4, 3.4, 2.4);
+  const double t = 0.2;
+  w.solids = {
+      sim::BoxSolid{box(0, 0, 0, 4.4, 3.4, t)},     sim::BoxSolid{box(0, 0, 2.2, 4.4, 3.4, 2.4)},
+      sim::BoxSolid{box(0, 0, 0, t, 3.4, 2.4)},     sim::BoxSolid{box(4.2, 0, 0, 4.4, 3.4, 2.4)},
+      sim::BoxSolid{box(0, 0, 0, 4.4, t, 2.4)},     sim::BoxSolid{box(0, 3.2, 0, 4.4, 3.4, 2.4)},
+      sim::BoxSolid{box(2.0, 0, 0, 2.2, 1.8, 2.4)}, sim::BoxSolid{box(2.0, 2.6, 0, 2.2, 3.4, 2.4)}};
+  w.start.position = {1.0, 1.0, 1.1};
+  w.camera.max_range_m = 4.0;
+  return w;
+}
+
+struct Rig {
+  explicit Rig(const sim::WorldSpec& spec, std::uint64_t seed = 1)
+      : world(sim::World::build(spec)),
+        truth(world),
+        camera(world, spec.camera, seed),
+        source(camera) {
+    params.map.resolution_m = spec.resolution_m;
+    params.bounds = spec.bounds;
+    params.scan_spacing_m = spec.scan_spacing_m;
+    params.mode_2d = spec.mode_2d;
+    params.max_scans = 300;
+  }
+  CoverageProbe probe() const {
+    return [this](const map::OccupancyMap& m) {
+      const sim::Coverage c = truth.coverage(m);
+      return CoverageSample{c.surface_fraction, c.volume_fraction};
+    };
+  }
+  sim::World world;
+  sim::GroundTruth truth;
+  sim::DepthCamera camera;
+  SimDepthSource source;
+  ExplorerParams params;
+};
+
+PlannerConfig config_for(const sim::WorldSpec& spec) {
+  PlannerConfig pc;
+  pc.intrinsics = spec.camera.intrinsics();
+  pc.max_range_m = spec.camera.max_range_m;
+  return pc;
+}
+
+// Every pose of the travelled path lies in a cell the final map holds free.
+void expect_path_in_free_space(const ExplorationResult& r) {
+  for (const auto& p : r.path) {
+    EXPECT_EQ(r.map.state_at(p.position), map::CellState::kFree) << p.position.transpose();
+  }
+}
+
+TEST(Explorer, HarmonicCompletesASmallWorld) {
+  const sim::WorldSpec spec = small_world();
+  Rig rig(spec);
+  auto planner = make_planner("harmonic", config_for(spec));
+  Explorer explorer(rig.params, rig.source, *planner, rig.probe());
+  const ExplorationResult r = explorer.run(spec.start.position, 0.0, 0.0);
+  EXPECT_EQ(r.termination, Termination::kComplete) << r.message;
+  EXPECT_GE(r.explored_surface_fraction, 0.99);
+  EXPECT_GE(r.explored_volume_fraction, 0.95);
+  // The streamline guard may step in where a path slides into a wall corner, but not on
+  // most plans (see the closing note of issue 5: fallbacks are not yet 0 everywhere).
+  EXPECT_LT(r.fallbacks, r.replans);
+  EXPECT_GT(r.scans, 3);
+  EXPECT_GT(r.path_length_m, 1.0);
+  EXPECT_EQ(static_cast<int>(r.trace.size()), r.scans);
+  expect_path_in_free_space(r);
+  // The final map has no reachable frontier left.
+  const map::DenseGrid grid = planning_grid(r.map, rig.params, r.path.back().position, {});
+  EXPECT_EQ(r.frontier_cells_left, map::frontier_cells(grid).size());
+}
+
+TEST(Explorer, SameSeedSameResult) {
+  const sim::WorldSpec spec = small_world();
+  ExplorationResult a, b;
+  for (ExplorationResult* out : {&a, &b}) {
+    Rig rig(spec, 7);
+    auto planner = make_planner("harmonic", config_for(spec));
+    Explorer explorer(rig.params, rig.source, *planner, rig.probe());
+    *out = explorer.run(spec.start.position, 0.0, 0.0);
+  }
+  EXPECT_EQ(a.scans, b.scans);
+  EXPECT_DOUBLE_EQ(a.path_length_m, b.path_length_m);
+  EXPECT_EQ(a.integration_ops, b.integration_ops);
+  EXPECT_EQ(a.planning_ops, b.planning_ops);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    EXPECT_EQ(a.path[i].position, b.path[i].position);
+  }
+}
+
+TEST(Explorer, TwoDimensionalModeStaysInThePlane) {
+  sim::WorldSpec spec = small_world();
+  spec.mode_2d = true;
+  Rig rig(spec);
+  auto planner = make_planner("harmonic", config_for(spec));
+  Explorer explorer(rig.params, rig.source, *planner, rig.probe());
+  const ExplorationResult r = explorer.run(spec.start.position, 0.0, 0.0);
+  EXPECT_EQ(r.termination, Termination::kComplete) << r.message;
+  for (const auto& p : r.path) {
+    EXPECT_DOUBLE_EQ(p.position.z(), spec.start.position.z());
+    EXPECT_DOUBLE_EQ(p.pitch_deg, 0.0);
+  }
+  EXPECT_GE(r.explored_surface_fraction, 0.99);
+}
+
+// A depth source blind to one wall (a textureless surface for stereo): its pixels come back
+// invalid, so the space before that wall can never be cleared.
+class BlindWallSource : public DepthSource {
+ public:
+  BlindWallSource(DepthSource& inner, double blind_x) : inner_(inner), blind_x_(blind_x) {}
+  PinholeIntrinsics intrinsics() const override { return inner_.intrinsics(); }
+  double max_range_m() const override { return inner_.max_range_m(); }
+  DepthImage capture(const Eigen::Isometry3d& T) override {
+    DepthImage d = inner_.capture(T);
+    const PinholeIntrinsics k = intrinsics();
+    for (int v = 0; v < d.height; ++v)
+      for (int u = 0; u < d.width; ++u) {
+        const float z = d.at(u, v);
+        if (!DepthImage::is_valid(z)) continue;
+        const Eigen::Vector3d p = T * (k.ray(u, v) * static_cast<double>(z));
+        if (p.x() > blind_x_) d.at(u, v) = std::nanf("");
+      }
+    return d;
+  }
+
+ private:
+  DepthSource& inner_;
+  double blind_x_;
+};
+
+TEST(Explorer, FrontierNoPoseCanClearEndsUnreachable) {
+  sim::WorldSpec spec = small_world();
+  Rig rig(spec);
+  BlindWallSource blind(rig.source, 4.0);  // the far wall x in [4.2, 4.4) returns nothing
+  auto planner = make_planner("harmonic", config_for(spec));
+  Explorer explorer(rig.params, blind, *planner, rig.probe());
+  const ExplorationResult r = explorer.run(spec.start.position, 0.0, 0.0);
+  EXPECT_EQ(r.termination, Termination::kUnreachableFrontiers) << r.message;
+  EXPECT_GT(r.unreachable_frontier_cells, 0u);
+  EXPECT_LT(r.scans, rig.params.max_scans);
+}
+
+TEST(Explorer, EnclosedStartIsCompleteAfterOneScan) {
+  sim::WorldSpec spec = small_world();
+  // A one-cell cavity: solid all around the start cell [1.0, 1.2)^2 x [1.0, 1.2).
+  spec.solids.push_back(sim::BoxSolid{box(0.8, 0.8, 0.8, 1.4, 1.4, 1.0)});
+  spec.solids.push_back(sim::BoxSolid{box(0.8, 0.8, 1.2, 1.4, 1.4, 1.4)});
+  spec.solids.push_back(sim::BoxSolid{box(0.8, 0.8, 1.0, 1.0, 1.4, 1.2)});
+  spec.solids.push_back(sim::BoxSolid{box(1.2, 0.8, 1.0, 1.4, 1.4, 1.2)});
+  spec.solids.push_back(sim::BoxSolid{box(1.0, 0.8, 1.0, 1.2, 1.0, 1.2)});
+  spec.solids.push_back(sim::BoxSolid{box(1.0, 1.2, 1.0, 1.2, 1.4, 1.2)});
+  spec.start.position = {1.1, 1.1, 1.1};
+  Rig rig(spec);
+  auto planner = make_planner("harmonic", config_for(spec));
+  Explorer explorer(rig.params, rig.source, *planner, rig.probe());
+  const ExplorationResult r = explorer.run(spec.start.position, 0.0, 0.0);
+  EXPECT_EQ(r.termination, Termination::kComplete) << r.message;
+  EXPECT_EQ(r.scans, 1);
+  EXPECT_DOUBLE_EQ(r.path_length_m, 0.0);
+}
+
+TEST(Explorer, BadParametersAreErrors) {
+  const sim::WorldSpec spec = small_world();
+  Rig rig(spec);
+  auto planner = make_planner("harmonic", config_for(spec));
+  ExplorerParams bad = rig.params;
+  bad.scan_spacing_m = 0.0;
+  EXPECT_THROW(Explorer(bad, rig.source, *planner), InvalidArgument);
+  bad = rig.params;
+  bad.max_scans = 0;
+  EXPECT_THROW(Explorer(bad, rig.source, *planner), InvalidArgument);
+  Explorer ok(rig.params, rig.source, *planner);
+  EXPECT_THROW(ok.run({100, 0, 0}, 0, 0), InvalidArgument);
+  EXPECT_THROW(ok.run({1, 1, std::nan("")}, 0, 0), InvalidArgument);
+  EXPECT_THROW(make_planner("no-such-planner", config_for(spec)), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace harmex::explore

@@ -1,0 +1,225 @@
+// The solve's contract: statuses instead of crashes, errors for bad input, the paper's stop
+// rule, warm starts across grids, and multigrid's robustness on thin walls, scattered
+// Dirichlet cells and 2D grids.
+#include <gtest/gtest.h>
+
+#include "field/multigrid.hpp"
+#include "field/operator.hpp"
+#include "field/worlds.hpp"
+#include "harmex/core/error.hpp"
+#include "harmex/field/solve.hpp"
+#include "test_data.hpp"
+
+namespace harmex::field {
+namespace {
+
+using map::CellIndex;
+using map::CellState;
+using map::DenseGrid;
+
+DenseGrid room_with_frontier() {
+  DenseGrid g({12, 10, 6}, Eigen::Vector3d(1.0, 2.0, 0.0), 0.25, CellState::kFree);
+  testing::fill_box(g, {11, 3, 1}, {11, 6, 4}, CellState::kUnknown);
+  return g;
+}
+
+TEST(Solve, SensorOnAFrontierIsAStatusNotACrash) {
+  DenseGrid g = room_with_frontier();
+  HarmonicField f;
+  const SolveSummary s = solve_harmonic(g, CellIndex(10, 4, 2), SolverParams{}, f);
+  EXPECT_EQ(s.status, SolveStatus::kSensorOnFrontier);
+  EXPECT_FALSE(s.message.empty());
+}
+
+TEST(Solve, NoReachableFrontierIsAStatusAndTheFieldIsConstant) {
+  DenseGrid g({8, 8, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
+  testing::fill_box(g, {4, 0, 0}, {4, 7, 0}, CellState::kOccupied);
+  g.set(CellIndex(7, 7, 0), CellState::kUnknown);  // a frontier, but in the other room
+  HarmonicField f;
+  const SolveSummary s = solve_harmonic(g, CellIndex(1, 1, 0), SolverParams{}, f);
+  EXPECT_EQ(s.status, SolveStatus::kNoFrontier);
+  EXPECT_DOUBLE_EQ(f.phi(CellIndex(3, 3, 0)), 1.0);
+  EXPECT_GT(s.cut_off_free_cells, 0u);
+}
+
+TEST(Solve, BadSensorCellsAndParamsThrow) {
+  DenseGrid g = room_with_frontier();
+  g.set(CellIndex(2, 2, 2), CellState::kOccupied);
+  g.set(CellIndex(3, 3, 3), CellState::kUnknown);
+  HarmonicField f;
+  EXPECT_THROW(solve_harmonic(g, CellIndex(2, 2, 2), SolverParams{}, f), InvalidArgument);
+  EXPECT_THROW(solve_harmonic(g, CellIndex(3, 3, 3), SolverParams{}, f), InvalidArgument);
+  EXPECT_THROW(solve_harmonic(g, CellIndex(-1, 0, 0), SolverParams{}, f), InvalidArgument);
+  SolverParams p;
+  p.tolerance = 0.0;
+  EXPECT_THROW(p.validate(), InvalidArgument);
+  p = SolverParams{};
+  p.sor_omega = 2.0;
+  EXPECT_THROW(p.validate(), InvalidArgument);
+  p = SolverParams{};
+  p.stop_rule = StopRule::kMaxRelativeChange;  // Eq. (10) is for the stationary solvers
+  EXPECT_THROW(p.validate(), InvalidArgument);
+  p.type = SolverType::kGaussSeidel;
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_THROW(parse_solver_type("jacobi"), InvalidArgument);
+  EXPECT_EQ(parse_solver_type("sor"), SolverType::kSor);
+}
+
+TEST(Solve, GaussSeidelStopsOnThePapersRelativeChange) {
+  DenseGrid g = room_with_frontier();
+  SolverParams p;
+  p.type = SolverType::kGaussSeidel;  // stop_rule kAuto: Eq. (10), epsilon_t = 1e-4
+  HarmonicField f;
+  const SolveSummary s = solve_harmonic(g, CellIndex(2, 5, 2), p, f);
+  ASSERT_TRUE(s.converged());
+  EXPECT_EQ(s.stop_rule, StopRule::kMaxRelativeChange);
+  EXPECT_LT(s.max_relative_change, 1e-4);
+  EXPECT_DOUBLE_EQ(s.work_units, s.iterations);  // one sweep = one unit, nothing else
+  ASSERT_GT(s.iterations, 2);
+  // One more sweep would change it by more than 1e-4 before the last: the rule was met at
+  // the first chance (checked by re-running one iteration short).
+  SolverParams shorter = p;
+  shorter.max_iterations = s.iterations - 1;
+  const SolveSummary s2 = solve_harmonic(g, CellIndex(2, 5, 2), shorter, f);
+  EXPECT_EQ(s2.status, SolveStatus::kMaxIterations);
+  EXPECT_GE(s2.max_relative_change, 1e-4);
+}
+
+TEST(Solve, WarmStartFromTheSameFieldNeedsNoIteration) {
+  DenseGrid g = room_with_frontier();
+  HarmonicField f;
+  SolverParams p;
+  ASSERT_TRUE(solve_harmonic(g, CellIndex(2, 5, 2), p, f).converged());
+  HarmonicField again;
+  const SolveSummary s = solve_harmonic(g, CellIndex(2, 5, 2), p, again, &f);
+  EXPECT_TRUE(s.converged());
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_LE(s.initial_relative_residual, 1e-6);
+}
+
+TEST(Solve, WarmStartMapsByWorldPositionAfterTheMapGrew) {
+  // The map grows by 4 cells toward -x (the origin moves) and the frontier moves with it.
+  DenseGrid small({16, 12, 8}, Eigen::Vector3d(0.0, 0.0, 0.0), 0.2, CellState::kFree);
+  testing::fill_box(small, {0, 0, 0}, {0, 11, 7}, CellState::kUnknown);
+  DenseGrid big({20, 12, 8}, Eigen::Vector3d(-0.8, 0.0, 0.0), 0.2, CellState::kFree);
+  testing::fill_box(big, {0, 0, 0}, {0, 11, 7}, CellState::kUnknown);
+  const Eigen::Vector3d sensor(2.5, 1.1, 0.7);
+  SolverParams p;
+  p.tolerance = 1e-9;
+  HarmonicField before, cold, warm;
+  ASSERT_TRUE(solve_harmonic(small, *small.cell_of(sensor), p, before).converged());
+  const SolveSummary sc = solve_harmonic(big, *big.cell_of(sensor), p, cold);
+  const SolveSummary sw = solve_harmonic(big, *big.cell_of(sensor), p, warm, &before);
+  ASSERT_TRUE(sc.converged());
+  ASSERT_TRUE(sw.converged());
+  EXPECT_LT(sw.initial_relative_residual, sc.initial_relative_residual);
+  for (std::size_t i = 0; i < cold.size(); ++i) EXPECT_NEAR(cold.phi(i), warm.phi(i), 1e-7);
+  // A cell new to the domain started between its neighbours' values, not at 0 or 1 blindly.
+  EXPECT_TRUE(warm.same_geometry(big));
+}
+
+// Multigrid on awkward domains: it converges to a tight tolerance within a bounded number of
+// iterations, alone and as a GMRES preconditioner.
+void expect_multigrid_robust(const DenseGrid& g, const CellIndex& sensor, int max_iterations) {
+  for (Krylov k : {Krylov::kGmres, Krylov::kNone}) {
+    SolverParams p;
+    p.tolerance = 1e-8;
+    p.multigrid.krylov = k;
+    p.multigrid.switch_to_krylov_above = 1.0;  // keep V-cycles alone for kNone
+    p.max_iterations = 4 * max_iterations;
+    HarmonicField f;
+    const SolveSummary s = solve_harmonic(g, sensor, p, f);
+    ASSERT_TRUE(s.converged()) << s.message;
+    EXPECT_LE(s.iterations, k == Krylov::kGmres ? max_iterations : 4 * max_iterations);
+    EXPECT_GT(s.levels, 1);
+  }
+}
+
+TEST(Multigrid, RobustOnOneCellWallsAndDoorways) {
+  // Comb of 1-cell walls with 1-cell doorways at alternating ends, 3D and 2D.
+  for (const int nz : {1, 6}) {
+    DenseGrid g({41, 30, nz}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
+    for (int x = 4; x < 40; x += 4) {
+      testing::fill_box(g, {x, 0, 0}, {x, 29, nz - 1}, CellState::kOccupied);
+      const int y = (x / 4) % 2 ? 28 : 1;
+      testing::fill_box(g, {x, y, 0}, {x, y, 0}, CellState::kFree);
+    }
+    testing::fill_box(g, {40, 0, 0}, {40, 29, nz - 1}, CellState::kUnknown);
+    expect_multigrid_robust(g, CellIndex(1, 15, 0), 25);
+  }
+}
+
+TEST(Multigrid, RobustOnScatteredDirichletCells) {
+  for (const int nz : {1, 20}) {
+    DenseGrid g({40, 36, nz}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
+    std::mt19937_64 rng(7);
+    std::bernoulli_distribution speck(0.03);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (speck(rng)) g.set(i, CellState::kUnknown);
+    }
+    g.set(CellIndex(20, 18, nz / 2), CellState::kFree);
+    for (int k = 0; k < (nz == 1 ? 4 : 6); ++k) {
+      g.set(CellIndex(20, 18, nz / 2) + map::kFaceNeighbours[k], CellState::kFree);
+    }
+    expect_multigrid_robust(g, CellIndex(20, 18, nz / 2), 25);
+  }
+}
+
+TEST(Multigrid, PiecesNeverSpanAWall) {
+  // Every coarse piece is connected through its own links and fits a 2x2x2 box.
+  DenseGrid g = testing::random_world(42, {24, 22, 16});
+  const auto s = testing::random_free_cell(g, 3);
+  ASSERT_TRUE(s);
+  const HarmonicField problem = make_exploration_problem(g, *s);
+  const detail::DomainOperator op = detail::build_operator(problem);
+  double setup = 0.0;
+  const detail::Multigrid mg(op, MultigridParams{}, setup);
+  ASSERT_GT(mg.levels(), 1);
+  const std::vector<int>& piece = mg.pieces(0);
+  const int nc = mg.level_a(1).n;
+  std::vector<std::vector<int>> members(nc);
+  for (int i = 0; i < op.a.n; ++i) members[piece[i]].push_back(i);
+  for (const auto& m : members) {
+    ASSERT_FALSE(m.empty());
+    Eigen::Vector3i lo = op.coord[m[0]], hi = op.coord[m[0]];
+    for (int i : m) {
+      lo = lo.cwiseMin(op.coord[i]);
+      hi = hi.cwiseMax(op.coord[i]);
+    }
+    EXPECT_LE((hi - lo).maxCoeff(), 1);
+    // Connected through links inside the piece.
+    std::vector<int> seen{m[0]}, stack{m[0]};
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      for (int k = op.a.ptr[i]; k < op.a.ptr[i + 1]; ++k) {
+        const int j = op.a.col[k];
+        if (piece[j] == piece[i] && std::find(seen.begin(), seen.end(), j) == seen.end()) {
+          seen.push_back(j);
+          stack.push_back(j);
+        }
+      }
+    }
+    EXPECT_EQ(seen.size(), m.size());
+  }
+}
+
+TEST(Solve, RealMapSolvesToTheResidualTarget) {
+  const std::string path = harmex::testing::shared_data("octomap/geb079.bt");
+  HARMEX_REQUIRE_FILE(path);
+  const map::OccupancyMap m = map::OccupancyMap::load(path);
+  map::GridParams gp;
+  gp.coarsen_levels = testing::sanitized() ? 2 : 1;
+  const DenseGrid g = map::extract_grid(m, gp);
+  const auto sensor = testing::free_cell_near(g, Eigen::Vector3d(10.0, 0.0, 1.0));
+  ASSERT_TRUE(sensor);
+  HarmonicField f;
+  const SolveSummary s = solve_harmonic(g, *sensor, SolverParams{}, f);
+  ASSERT_TRUE(s.converged()) << s.message;
+  EXPECT_LE(s.relative_residual, 1e-6);
+  EXPECT_GT(s.frontier_cells, 1000u);
+  EXPECT_GT(s.interior_cells, testing::sanitized() ? 5000u : 50000u);
+}
+
+}  // namespace
+}  // namespace harmex::field
