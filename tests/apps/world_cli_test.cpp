@@ -1,8 +1,10 @@
 // `harmex world check` and `harmex world render` as a user runs them: exit codes, what they
 // print, and the PNG they write.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include "cli_run.hpp"
 
 #include <array>
 #include <cstdio>
@@ -15,28 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun harmex(const std::string& args) {
-  const std::string cmd = std::string(HARMEX_BINARY_DIR) + "/bin/harmex " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+using harmex::testing::CliRun;
+using harmex::testing::count_lines;
+using harmex::testing::harmex;
 
 class WorldCli : public ::testing::Test {
  protected:

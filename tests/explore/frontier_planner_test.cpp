@@ -15,6 +15,7 @@
 #include "harmex/sim/depth_camera.hpp"
 #include "harmex/sim/ground_truth.hpp"
 #include "harmex/sim/world.hpp"
+#include "test_worlds.hpp"
 
 namespace harmex::explore {
 
@@ -27,30 +28,6 @@ namespace testworlds {
 using map::CellIndex;
 using map::CellState;
 using map::DenseGrid;
-
-// --- shared with nearest_frontier_planner_test.cpp (keep the two copies identical) ---
-struct RandomWorld {
-  map::DenseGrid grid;
-  Eigen::Vector3d sensor = Eigen::Vector3d::Zero();
-};
-struct ExploreOutcome {
-  bool complete = false;  ///< the planner reported kNoFrontier
-  int steps = 0;          ///< plans made
-  double path_length_m = 0.0;
-  std::size_t unknown_reachable_cells = 0;  ///< free cells of the truth never seen
-};
-/// 20 x 11 (x 5) cells, x <= 13 known free with a pillar, the rest unknown.
-map::DenseGrid half_known_room(bool two_d);
-/// A ball of seeded random known cells (15% occupied) around the sensor, unknown around.
-RandomWorld random_partial_world(int seed, bool two_d);
-/// Plans, moves to the path's end, looks along the view direction, scans; until done.
-ExploreOutcome explore(Planner& planner, const PlannerConfig& config, bool two_d, int max_plans);
-/// The full loop (Explorer, simulated depth camera) on a 4 x 3 x 2 m room with a
-/// partition and a doorway, 0.2 m cells, 4 m range.
-ExplorationResult explore_small_room(Planner& planner, bool two_d);
-/// The planner config of that room's camera.
-PlannerConfig small_room_config(std::uint64_t seed);
-// --- end of the shared declarations ---
 
 DenseGrid half_known_room(bool two_d) {
   // 20 x 11 (x 5) cells of 0.2 m: x <= 13 known free, x >= 14 unknown, so the frontier is
