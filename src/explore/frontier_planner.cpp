@@ -157,27 +157,17 @@ int FrontierPlanner::score_impl(const DenseGrid& grid, const Eigen::Vector3d& po
 }
 
 PlanResult FrontierPlanner::plan(const PlanRequest& request) {
-  if (!request.sensor_position.allFinite()) {
-    throw InvalidArgument("frontier planner: the sensor position has a NaN");
-  }
   const auto t0 = std::chrono::steady_clock::now();
+  PlanningStart ps = begin_plan(request, "frontier");
+  if (ps.done) {
+    ps.done->solve_time_s = seconds_since(t0);
+    return *ps.done;
+  }
   const DenseGrid& grid = request.grid;
   PlanResult result;
   result.path = {request.sensor_position};
-  const std::optional<CellIndex> start = sensor_cell(grid, request.sensor_position);
-  if (!start) {
-    result.status = PlanStatus::kUnreachable;
-    result.message = "the sensor is outside the planning grid";
-    return result;
-  }
-  const FreeSpace fs = analyse_free_space(grid, *start);
-  if (fs.reachable_frontier_cells == 0) {
-    result.status = PlanStatus::kNoFrontier;
-    result.message = "no frontier cell is reachable from the sensor (" +
-                     std::to_string(fs.frontier_cells) + " frontier cells elsewhere)";
-    result.solve_time_s = seconds_since(t0);
-    return result;
-  }
+  const std::optional<CellIndex> start = ps.cell;
+  const FreeSpace& fs = ps.free_space;
   if (fs.reachable_frontier(grid.linear(*start))) {
     // Standing on a frontier: stay and look at this cell's unknown neighbours.
     result.status = PlanStatus::kPath;

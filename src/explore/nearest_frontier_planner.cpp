@@ -58,27 +58,17 @@ Eigen::Vector3d NearestFrontierPlanner::view_direction(const DenseGrid& grid,
 }
 
 PlanResult NearestFrontierPlanner::plan(const PlanRequest& request) {
-  if (!request.sensor_position.allFinite()) {
-    throw InvalidArgument("nearest-frontier planner: the sensor position has a NaN");
-  }
   const auto t0 = std::chrono::steady_clock::now();
+  PlanningStart ps = begin_plan(request, "nearest-frontier");
+  if (ps.done) {
+    ps.done->solve_time_s = seconds_since(t0);
+    return *ps.done;
+  }
   const DenseGrid& grid = request.grid;
   PlanResult result;
   result.path = {request.sensor_position};
-  const std::optional<CellIndex> start = sensor_cell(grid, request.sensor_position);
-  if (!start) {
-    result.status = PlanStatus::kUnreachable;
-    result.message = "the sensor is outside the planning grid";
-    return result;
-  }
-  const FreeSpace fs = analyse_free_space(grid, *start);
-  if (fs.reachable_frontier_cells == 0) {
-    result.status = PlanStatus::kNoFrontier;
-    result.message = "no frontier cell is reachable from the sensor (" +
-                     std::to_string(fs.frontier_cells) + " frontier cells elsewhere)";
-    result.solve_time_s = seconds_since(t0);
-    return result;
-  }
+  const std::optional<CellIndex> start = ps.cell;
+  const FreeSpace& fs = ps.free_space;
   std::vector<std::uint8_t> goals(grid.size(), 0);
   for (std::size_t i = 0; i < grid.size(); ++i) goals[i] = fs.reachable_frontier(i) ? 1 : 0;
   result.solve_time_s = seconds_since(t0);

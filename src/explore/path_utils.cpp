@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "harmex/core/error.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/astar.hpp"
 
@@ -160,6 +161,32 @@ bool path_is_free(const DenseGrid& grid, const std::vector<Eigen::Vector3d>& pat
     }
   }
   return true;
+}
+
+PlanningStart begin_plan(const PlanRequest& request, const std::string& planner) {
+  if (!request.sensor_position.allFinite()) {
+    throw InvalidArgument(planner + " planner: the sensor position has a NaN");
+  }
+  PlanningStart ps;
+  const DenseGrid& grid = request.grid;
+  const std::optional<CellIndex> start = sensor_cell(grid, request.sensor_position);
+  if (!start) {
+    ps.done = PlanResult{};
+    ps.done->path = {request.sensor_position};
+    ps.done->status = PlanStatus::kUnreachable;
+    ps.done->message = "the sensor is outside the planning grid";
+    return ps;
+  }
+  ps.cell = *start;
+  ps.free_space = analyse_free_space(grid, *start);
+  if (ps.free_space.reachable_frontier_cells == 0) {
+    ps.done = PlanResult{};
+    ps.done->path = {request.sensor_position};
+    ps.done->status = PlanStatus::kNoFrontier;
+    ps.done->message = "no frontier cell is reachable from the sensor (" +
+                       std::to_string(ps.free_space.frontier_cells) + " frontier cells elsewhere)";
+  }
+  return ps;
 }
 
 }  // namespace harmex::explore

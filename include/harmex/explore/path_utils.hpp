@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "harmex/explore/planner.hpp"
 #include "harmex/map/dense_grid.hpp"
 
 namespace harmex::explore {
@@ -62,5 +63,15 @@ bool segment_is_free(const map::DenseGrid& grid, const Eigen::Vector3d& a, const
 /// (the robot is there). On failure, `why` (if given) names the segment.
 bool path_is_free(const map::DenseGrid& grid, const std::vector<Eigen::Vector3d>& path,
                   std::string* why = nullptr);
+
+/// The opening every grid planner shares: the sensor's cell and its free space, or, in
+/// `done`, the finished result when the sensor is outside the grid or no frontier is
+/// reachable. Throws InvalidArgument (naming `planner`) for a NaN sensor position.
+struct PlanningStart {
+  std::optional<PlanResult> done;
+  map::CellIndex cell = map::CellIndex::Zero();
+  FreeSpace free_space;
+};
+PlanningStart begin_plan(const PlanRequest& request, const std::string& planner);
 
 }  // namespace harmex::explore
