@@ -243,10 +243,15 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
   const PinholeIntrinsics intrinsics = sensor_.intrinsics();
   const double max_range = sensor_.max_range_m();
 
+  // The true pose: where the simulator has moved the camera.
   Eigen::Vector3d position = start_position;
   double yaw = start_yaw_deg;
   double pitch = params_.mode_2d ? 0.0 : start_pitch_deg;
-  r.path.push_back({position, yaw, pitch, true, 0.0});
+  // The pose the map is built at and planned from: the source's estimate (the true pose for
+  // a source that knows it). It starts at the true start pose and, between scans, is moved
+  // by the same motion as the true camera (dead reckoning on the commanded path).
+  Eigen::Isometry3d estimate = camera_pose(position, yaw, pitch);
+  r.path.push_back({position, position, yaw, pitch, true, 0.0});
 
   std::vector<map::CellIndex> walled_off;  // unknown cells treated as solid
   std::size_t given_up = 0;                // frontier cells given up
@@ -263,23 +268,42 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
   std::optional<Course> course;
   constexpr int kStuckScans = 8;
   std::deque<Eigen::Vector3d> recent;  // the last scan positions
+  double squared_error_sum = 0.0;      // of estimated against true scan positions
 
   while (true) {
-    // Scan and Integrate.
-    const Eigen::Isometry3d pose = camera_pose(position, yaw, pitch);
+    // Scan and Integrate, at the pose the source reports (true or estimated).
+    const Eigen::Isometry3d true_pose = camera_pose(position, yaw, pitch);
     auto t0 = Clock::now();
-    const DepthImage depth = sensor_.capture(pose);
+    Scan scan = sensor_.capture(true_pose);
     r.time_s.sense += seconds_since(t0);
+    if (scan.pose_valid) {
+      validate_pose(scan.T_world_camera, "explorer: the depth source's pose");
+      estimate = scan.T_world_camera;
+    } else {
+      ++r.pose_failures;  // keep the dead-reckoned estimate; the depth is not integrated
+    }
     t0 = Clock::now();
-    r.map.integrate_depth(depth, intrinsics, pose, max_range);
+    if (scan.pose_valid) r.map.integrate_depth(scan.depth, intrinsics, estimate, max_range);
     r.time_s.integrate += seconds_since(t0);
     ++r.scans;
     r.integration_ops = r.map.integration_ops();
+    // Where the planner thinks the camera is, and the drift that maps that frame to the
+    // true world (exactly the identity with true poses, so no rounding creeps in).
+    Eigen::Vector3d here = estimate.translation();
+    if (params_.mode_2d) here.z() = start_position.z();
+    r.path.back().estimated_position = here;
+    squared_error_sum += (here - position).squaredNorm();
+    const bool exact_pose = estimate.matrix() == true_pose.matrix();
+    const Eigen::Isometry3d to_true = exact_pose
+                                          ? Eigen::Isometry3d::Identity()
+                                          : Eigen::Isometry3d(true_pose * estimate.inverse());
+    double here_yaw = yaw, here_pitch = pitch;
+    if (!exact_pose) view_angles(estimate.linear().col(2), here_yaw, here_pitch);
 
     // Boundaries: the planning grid. Frontier cells reached often enough without being
     // cleared (e.g. no camera pose can see past them) are walled off, never looped on.
     t0 = Clock::now();
-    map::DenseGrid grid = planning_grid(r.map, params_, position, walled_off);
+    map::DenseGrid grid = planning_grid(r.map, params_, here, walled_off);
     bool walled_more = false;
     for (auto& [cell_linear, n] : arrivals) {
       if (n < params_.max_arrivals_per_target) continue;
@@ -326,12 +350,15 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
       r.termination = t;
       r.message = std::move(msg);
       r.trace.push_back(row);
+      r.ate_m = std::sqrt(squared_error_sum / r.scans);
+      r.drift_percent =
+          r.path_length_m > 0.0 ? 100.0 * (here - position).norm() / r.path_length_m : 0.0;
       r.time_s.total = seconds_since(t_start);
       if (progress) progress(r);
     };
 
     // Solve and Plan.
-    const PlanResult plan = planner_.plan({grid, position, yaw, pitch});
+    const PlanResult plan = planner_.plan({grid, here, here_yaw, here_pitch});
     ++r.replans;
     r.planning_ops += plan.planning_ops;
     r.fallbacks += plan.fallbacks;
@@ -342,7 +369,7 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
     row.planning_ops = plan.planning_ops;
 
     if (params_.snapshot_every > 0 && (r.scans - 1) % params_.snapshot_every == 0) {
-      r.snapshots.push_back(take_snapshot(r.scans, grid, position, planner_, plan.path));
+      r.snapshots.push_back(take_snapshot(r.scans, grid, here, planner_, plan.path));
     }
 
     if (plan.status == PlanStatus::kNoFrontier) {
@@ -381,7 +408,7 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
 
     // A course that keeps the camera within a cell or two for several scans (a streamline
     // caught in a corner) is treated as an arrival at its target, so it cannot loop.
-    recent.push_back(position);
+    recent.push_back(here);
     if (recent.size() > static_cast<std::size_t>(kStuckScans)) recent.pop_front();
     bool stuck = false;
     if (course && recent.size() == static_cast<std::size_t>(kStuckScans)) {
@@ -393,38 +420,73 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
         recent.clear();
       }
     }
+    // A kept course continues from where the camera is now believed to be.
+    if (course && !course->path.empty()) course->path.front() = here;
     const bool keep_course = !stuck && course && course->path.size() > 1 &&
                              path_is_free(grid, course->path) &&
                              (!course->target || map::is_frontier(grid, *course->target));
     if (!keep_course) course = Course{plan.path, plan.goal_view_direction, plan.target};
 
-    // Move along the path to the next scan pose.
+    // Move along the path to the next scan pose: the planned path is in the estimated frame,
+    // the true camera makes the same motion.
     const WalkResult w = walk(course->path, params_.scan_spacing_m);
+    const std::size_t move_begin = r.path.size() - 1;  // the scan pose the move starts from
     Eigen::Vector3d prev = position;
+    Eigen::Vector3d prev_est = here;
     for (std::size_t i = 0; i < w.visited.size(); ++i) {
-      Eigen::Vector3d p = w.visited[i];
+      Eigen::Vector3d p = to_true * w.visited[i];
       if (params_.mode_2d) p.z() = start_position.z();
       r.path_length_m += (p - prev).norm();
       prev = p;
+      prev_est = w.visited[i];
       if (i + 1 < w.visited.size()) {
         double y = yaw, pt = pitch;
-        const Eigen::Vector3d d = w.visited[i + 1] - p;
+        const Eigen::Vector3d d = to_true.linear() * (w.visited[i + 1] - w.visited[i]);
         if (d.norm() > 1e-9) view_angles(d, y, pt);
-        r.path.push_back({p, y, params_.mode_2d ? 0.0 : pt, false, r.path_length_m});
+        r.path.push_back({p, prev_est, y, params_.mode_2d ? 0.0 : pt, false, r.path_length_m});
       }
     }
     position = prev;
     // At the path's end look into the unknown; on the way, along the path.
-    Eigen::Vector3d look = w.reached_end ? course->view : w.direction;
+    Eigen::Vector3d look = to_true.linear() * (w.reached_end ? course->view : w.direction);
     if (params_.mode_2d) look.z() = 0.0;
     if (look.norm() > 1e-9) view_angles(look, yaw, pitch);
     if (params_.mode_2d) pitch = 0.0;
-    r.path.push_back({position, yaw, pitch, true, r.path_length_m});
+    r.path.push_back({position, prev_est, yaw, pitch, true, r.path_length_m});
+    pass_through_motion(r.path, move_begin);
+    estimate = to_true.inverse() * camera_pose(position, yaw, pitch);
     if (w.reached_end) {
       if (course->target) ++arrivals[grid.linear(*course->target)];
       course.reset();
     } else {
       course->path = w.remaining;
+    }
+  }
+}
+
+void Explorer::pass_through_motion(const std::vector<PathPose>& path, std::size_t begin) {
+  const double step_m = sensor_.pass_spacing_m();
+  const double step_deg = sensor_.pass_spacing_deg();
+  if (step_m <= 0.0 && step_deg <= 0.0) return;
+  // Every pose from path[begin] (the last scan) to path.back() (the next scan, captured
+  // separately), in steps of at most step_m of travel and step_deg of turn.
+  for (std::size_t i = begin; i + 1 < path.size(); ++i) {
+    const PathPose& a = path[i];
+    const PathPose& b = path[i + 1];
+    const double dyaw = std::remainder(b.yaw_deg - a.yaw_deg, 360.0);
+    const double dpitch = b.pitch_deg - a.pitch_deg;
+    const double dist = (b.position - a.position).norm();
+    int n = 1;
+    if (step_m > 0.0) n = std::max(n, static_cast<int>(std::ceil(dist / step_m)));
+    if (step_deg > 0.0) {
+      n = std::max(
+          n, static_cast<int>(std::ceil(std::max(std::abs(dyaw), std::abs(dpitch)) / step_deg)));
+    }
+    const bool last = i + 2 == path.size();
+    for (int k = 1; k < (last ? n : n + 1); ++k) {
+      const double t = static_cast<double>(k) / n;
+      sensor_.pass_through(camera_pose(a.position + t * (b.position - a.position),
+                                       a.yaw_deg + t * dyaw, a.pitch_deg + t * dpitch));
     }
   }
 }

@@ -101,6 +101,10 @@ nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResul
           {"frontier_cells_left", r.frontier_cells_left},
           {"unreachable_frontier_cells", r.unreachable_frontier_cells},
           {"fallbacks", r.fallbacks},
+          {"pose", info.pose},
+          {"ate_m", r.ate_m},
+          {"drift_percent", r.drift_percent},
+          {"pose_failures", r.pose_failures},
           {"resolution_m", info.resolution_m},
           {"bounds", {{"min", vec3(info.bounds.min())}, {"max", vec3(info.bounds.max())}}},
           {"time_s",
@@ -127,10 +131,12 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
   {
     const fs::path p = dir / "path.csv";
     auto out = open_out(p);
-    out << "x,y,z,yaw_deg,pitch_deg,scan,length_m\n";
+    out << "x,y,z,yaw_deg,pitch_deg,scan,length_m,est_x,est_y,est_z\n";
     for (const auto& q : r.path) {
       out << q.position.x() << ',' << q.position.y() << ',' << q.position.z() << ',' << q.yaw_deg
-          << ',' << q.pitch_deg << ',' << (q.scan ? 1 : 0) << ',' << q.length_m << '\n';
+          << ',' << q.pitch_deg << ',' << (q.scan ? 1 : 0) << ',' << q.length_m << ','
+          << q.estimated_position.x() << ',' << q.estimated_position.y() << ','
+          << q.estimated_position.z() << '\n';
     }
     check_written(out, p);
   }

@@ -136,8 +136,9 @@ class BlindWallSource : public DepthSource {
   BlindWallSource(DepthSource& inner, double blind_x) : inner_(inner), blind_x_(blind_x) {}
   PinholeIntrinsics intrinsics() const override { return inner_.intrinsics(); }
   double max_range_m() const override { return inner_.max_range_m(); }
-  DepthImage capture(const Eigen::Isometry3d& T) override {
-    DepthImage d = inner_.capture(T);
+  Scan capture(const Eigen::Isometry3d& T) override {
+    Scan scan = inner_.capture(T);
+    DepthImage& d = scan.depth;
     const PinholeIntrinsics k = intrinsics();
     for (int v = 0; v < d.height; ++v)
       for (int u = 0; u < d.width; ++u) {
@@ -146,7 +147,7 @@ class BlindWallSource : public DepthSource {
         const Eigen::Vector3d p = T * (k.ray(u, v) * static_cast<double>(z));
         if (p.x() > blind_x_) d.at(u, v) = std::nanf("");
       }
-    return d;
+    return scan;
   }
 
  private:

@@ -18,15 +18,32 @@
 
 namespace harmex::explore {
 
-/// Where depth comes from. capture() is called with the camera's true pose and returns the
-/// depth image and the pose at which it should be integrated (the true pose, or an
-/// estimate from visual odometry).
+/// One scan from a DepthSource: the depth image and the pose it is integrated at and
+/// planned from. That is the true pose for a source that knows it (the simulator), or the
+/// source's own estimate (visual odometry, paper section V-2).
+struct Scan {
+  DepthImage depth;
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  /// False if the source lost its pose (e.g. tracking failed on a blank view): the depth is
+  /// not integrated and the loop keeps its last pose.
+  bool pose_valid = true;
+};
+
+/// Where depth comes from. The loop moves the true camera; capture() is called at every scan
+/// pose and pass_through() at the poses in between (every pass_spacing_m() and
+/// pass_spacing_deg() of motion), so a source that tracks its own pose sees the motion in
+/// small steps. Both take the true pose T_world_camera (the simulator renders from it).
 class DepthSource {
  public:
   virtual ~DepthSource() = default;
   virtual PinholeIntrinsics intrinsics() const = 0;
   virtual double max_range_m() const = 0;
-  virtual DepthImage capture(const Eigen::Isometry3d& T_world_camera) = 0;
+  virtual Scan capture(const Eigen::Isometry3d& T_world_camera) = 0;
+  /// A pose the camera passes between scans; sources that do not track ignore it.
+  virtual void pass_through(const Eigen::Isometry3d& /*T_world_camera*/) {}
+  /// Spacing of pass_through() calls along the motion; 0: none (the default).
+  virtual double pass_spacing_m() const { return 0.0; }
+  virtual double pass_spacing_deg() const { return 0.0; }
 };
 
 /// Ground-truth coverage, measured by the caller's simulator against the true world.
@@ -55,9 +72,12 @@ struct ExplorerParams {
 enum class Termination { kComplete, kMaxScans, kTimeLimit, kUnreachableFrontiers };
 const char* to_string(Termination t);
 
-/// One pose along the travelled path.
+/// One pose along the travelled path (the true pose the camera was moved to).
 struct PathPose {
   Eigen::Vector3d position;
+  /// Where the loop believed the camera was (the DepthSource's estimate; equal to position
+  /// with true poses). Set at scan poses.
+  Eigen::Vector3d estimated_position = Eigen::Vector3d::Zero();
   double yaw_deg = 0.0;
   double pitch_deg = 0.0;
   bool scan = false;
@@ -114,6 +134,12 @@ struct ExplorationResult {
   std::size_t frontier_cells_left = 0;
   std::size_t unreachable_frontier_cells = 0;
   int fallbacks = 0;
+  /// Pose estimation (0 with true poses): RMSE of estimated against true scan positions, both
+  /// in the world frame (the estimate starts at the true start pose), the final position
+  /// error as a percentage of the path length, and the scans whose pose was lost.
+  double ate_m = 0.0;
+  double drift_percent = 0.0;
+  int pose_failures = 0;
   StageTimes time_s;
   std::vector<PathPose> path;
   std::vector<TraceRow> trace;
@@ -143,6 +169,9 @@ class Explorer {
                         double start_pitch_deg, const ProgressCallback& progress = {});
 
  private:
+  /// Hands the source the poses between path[begin] and path.back() (see DepthSource).
+  void pass_through_motion(const std::vector<PathPose>& path, std::size_t begin);
+
   ExplorerParams params_;
   DepthSource& sensor_;
   Planner& planner_;

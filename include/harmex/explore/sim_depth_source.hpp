@@ -11,8 +11,8 @@ class SimDepthSource : public DepthSource {
   explicit SimDepthSource(sim::DepthCamera& camera) : camera_(camera) {}
   PinholeIntrinsics intrinsics() const override { return camera_.intrinsics(); }
   double max_range_m() const override { return camera_.params().max_range_m; }
-  DepthImage capture(const Eigen::Isometry3d& T_world_camera) override {
-    return camera_.render(T_world_camera);
+  Scan capture(const Eigen::Isometry3d& T_world_camera) override {
+    return {camera_.render(T_world_camera), T_world_camera, true};
   }
 
  private:

@@ -17,7 +17,8 @@ struct RunInfo {
   std::string world_file;
   std::string planner;
   std::string mode = "3d";
-  std::string sensor = "depth";
+  std::string sensor = "depth";  ///< depth (the simulator's depth camera) or stereo
+  std::string pose = "true";     ///< true (the simulator's pose) or vo (visual odometry)
   std::uint64_t seed = 0;
   double resolution_m = 0.0;
   Eigen::AlignedBox3d bounds;
