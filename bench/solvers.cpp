@@ -65,13 +65,15 @@ void print_table(const Case& c, const std::vector<Row>& rows, const Row& baselin
   std::printf("\n== %s: grid %d x %d x %d (%zu cells), %zu unknowns, %zu frontier cells\n",
               c.name.c_str(), c.grid.nx(), c.grid.ny(), c.grid.nz(), c.grid.size(),
               baseline.s.interior_cells, baseline.s.frontier_cells);
-  std::printf("%-34s %7s %9s %9s %8s %8s %9s %9s %4s\n", "solver", "iters", "work", "time_s",
-              "x time", "x work", "rel_res", "max_chg", "thr");
+  std::printf("%-34s %7s %9s %7s %9s %9s %8s %8s %9s %9s %9s %4s\n", "solver", "iters", "work",
+              "setup", "time_s", "setup_s", "x time", "x work", "init_res", "rel_res", "max_chg",
+              "thr");
   for (const Row& r : rows) {
-    std::printf("%-34s %7d %9.1f %9.4f %8.1f %8.1f %9.2e %9.2e %4d\n", r.name.c_str(),
-                r.s.iterations, r.s.work_units, r.s.time_s, baseline.s.time_s / r.s.time_s,
-                baseline.s.work_units / r.s.work_units, r.s.relative_residual,
-                r.s.max_relative_change, r.s.threads);
+    std::printf("%-34s %7d %9.1f %7.1f %9.4f %9.4f %8.1f %8.1f %9.2e %9.2e %9.2e %4d\n",
+                r.name.c_str(), r.s.iterations, r.s.work_units, r.s.setup_work_units, r.s.time_s,
+                r.s.setup_time_s, baseline.s.time_s / r.s.time_s,
+                baseline.s.work_units / r.s.work_units, r.s.initial_relative_residual,
+                r.s.relative_residual, r.s.max_relative_change, r.s.threads);
   }
 }
 
@@ -97,17 +99,19 @@ void bench_case(const Case& c, bool quick) {
   rows.push_back(run("gauss-seidel, residual 1e-6", c.grid, c.sensor,
                      params(field::SolverType::kGaussSeidel), 1));
   const Row baseline = rows.back();
+  // Default threads (0: automatic, serial below SolverParams::parallel_min_unknowns, so one
+  // thread on both grids here), and two threads forced (the machine's cores).
   rows.push_back(
       run("sor (red-black, auto omega)", c.grid, c.sensor, params(field::SolverType::kSor), reps));
-  field::SolverParams sor1 = params(field::SolverType::kSor);
-  sor1.threads = 1;
-  rows.push_back(run("sor, 1 thread", c.grid, c.sensor, sor1, reps));
+  field::SolverParams sor2 = params(field::SolverType::kSor);
+  sor2.threads = 2;
+  rows.push_back(run("sor, 2 threads", c.grid, c.sensor, sor2, reps));
   field::HarmonicField mg_field;
   rows.push_back(run("multigrid + GMRES (default)", c.grid, c.sensor,
                      params(field::SolverType::kMultigrid), reps, nullptr, &mg_field));
-  field::SolverParams one = params(field::SolverType::kMultigrid);
-  one.threads = 1;
-  rows.push_back(run("multigrid + GMRES, 1 thread", c.grid, c.sensor, one, reps));
+  field::SolverParams two = params(field::SolverType::kMultigrid);
+  two.threads = 2;
+  rows.push_back(run("multigrid + GMRES, 2 threads", c.grid, c.sensor, two, reps));
   field::SolverParams vc = params(field::SolverType::kMultigrid);
   vc.multigrid.krylov = field::Krylov::kNone;
   vc.multigrid.switch_to_krylov_above = 1.0;

@@ -5,6 +5,7 @@
 // residual rule it stops on ||b - A x|| / ||b|| instead, for equal-accuracy comparisons.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "field/solvers.hpp"
@@ -29,7 +30,7 @@ int ResidualSchedule::record(int sweep, double rel) {
   return sweep + gap;
 }
 
-SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params,
+SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params, double initial_rel,
                            Eigen::VectorXd& x) {
   SolverRun run;
   const int max_it = default_max_iterations(params);
@@ -57,7 +58,8 @@ SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params,
   int next_check = 0;
   while (true) {
     if (run.iterations == next_check || run.iterations == max_it) {
-      const double rel = residual(op.a, op.b, x, r, false) / op.b_norm;
+      const double rel =
+          run.iterations == 0 ? initial_rel : residual(op.a, op.b, x, r, false) / op.b_norm;
       run.entries += sweep_entries;
       run.check_entries += sweep_entries;
       if (!std::isfinite(rel)) {
@@ -65,6 +67,7 @@ SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params,
         run.message = "gauss-seidel: NaN in the field";
         return run;
       }
+      run.final_rel = rel;
       if (rel <= params.tolerance) {
         run.status = SolveStatus::kConverged;
         return run;
@@ -73,6 +76,7 @@ SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params,
       next_check = std::min(schedule.record(run.iterations, rel), max_it);
     }
     run.last_change = gauss_seidel_sweep(op.a, op.b, x);
+    run.final_rel = std::numeric_limits<double>::quiet_NaN();  // x moved on
     ++run.iterations;
     run.entries += sweep_entries;
   }

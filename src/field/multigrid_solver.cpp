@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -174,38 +175,45 @@ int bicgstab(const DomainOperator& op, const Multigrid& mg, double tol, int max_
 // residual estimate is the true residual ||b - A x||, so the stop test means what it means
 // for every other solver. Returns the iterations (V-cycles) used.
 int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_iterations,
-          int restart, Eigen::VectorXd& x, double& entries, double& true_rel, double& last_change) {
+          int restart, Eigen::VectorXd& x, Eigen::VectorXd& r, double& entries, double& true_rel,
+          double& last_change) {
   const int n = op.a.n;
   const double target = tol * op.b_norm;
-  Eigen::VectorXd r;
-  double beta = residual(op.a, op.b, x, r);
-  entries += op.a.entries();
+  // r holds b - A x on entry (the caller's last check of this x).
+  double beta = r.norm();
+  entries += n;
   int used = 0;
   const int m_max = std::max(1, std::min(restart, max_iterations));
-  // The Krylov basis and its preconditioned images, allocated once for all restarts.
-  Eigen::MatrixXd v(n, m_max + 1), z(n, m_max);
+  // The Krylov basis and its preconditioned images grow one vector per iteration and are
+  // kept for the restarts: a solve that converges in 8 iterations touches 8 + 8 vectors,
+  // not the restart's 2 x 20 (fresh pages cost more than the sweeps that fill them).
+  std::vector<Eigen::VectorXd> v, z;
+  v.reserve(m_max + 1);
+  z.reserve(m_max);
   Eigen::MatrixXd h(m_max + 1, m_max);
-  Eigen::VectorXd g(m_max + 1), cs(m_max), sn(m_max), w(n), zt(n), before(n);
+  Eigen::VectorXd g(m_max + 1), cs(m_max), sn(m_max), w(n), before(n);
   while (beta > target && used < max_iterations) {
     const int m = std::min(m_max, max_iterations - used);
     h.setZero();
     g.setZero();
-    v.col(0) = r / beta;
+    if (v.empty()) v.emplace_back(n);
+    v[0] = r / beta;
     g[0] = beta;
     int k = 0;
     for (int j = 0; j < m; ++j) {
-      mg.precondition(v.col(j), zt, entries);
-      z.col(j) = zt;
-      apply(op.a, zt, w);
+      if (static_cast<int>(z.size()) <= j) z.emplace_back(n);
+      if (static_cast<int>(v.size()) <= j + 1) v.emplace_back(n);
+      mg.precondition(v[j], z[j], entries);
+      apply(op.a, z[j], w);
       entries += op.a.entries();
       for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
-        h(i, j) = w.dot(v.col(i));
-        w -= h(i, j) * v.col(i);
+        h(i, j) = w.dot(v[i]);
+        w -= h(i, j) * v[i];
       }
       h(j + 1, j) = w.norm();
       entries += (2.0 * (j + 1) + 3.0) * n;
       const bool breakdown = !(h(j + 1, j) > 0.0);  // the Krylov space is invariant
-      if (!breakdown) v.col(j + 1) = w / h(j + 1, j);
+      if (!breakdown) v[j + 1] = w / h(j + 1, j);
       for (int i = 0; i < j; ++i) {  // earlier Givens rotations
         const double t = cs[i] * h(i, j) + sn[i] * h(i + 1, j);
         h(i + 1, j) = -sn[i] * h(i, j) + cs[i] * h(i + 1, j);
@@ -224,9 +232,10 @@ int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_ite
     }
     const Eigen::VectorXd y = h.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
     before = x;
-    x += z.leftCols(k) * y;
+    for (int i = 0; i < k; ++i) x += y[i] * z[i];
     entries += static_cast<double>(k) * n;
     last_change = max_relative_change(x, before);
+    // The true residual, not GMRES's estimate: the stop test and the reported residual.
     beta = residual(op.a, op.b, x, r);
     entries += op.a.entries() + 2.0 * n;
     if (!std::isfinite(beta)) break;
@@ -237,20 +246,29 @@ int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_ite
 
 }  // namespace
 
-SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, Eigen::VectorXd& x) {
+SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, double initial_rel,
+                        const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
   SolverRun run;
+  const int max_it = default_max_iterations(params);
+  const double tol = params.tolerance;
+  double rel = initial_rel;
+  run.entries += op.a.entries();  // the caller's residual check of the starting x
+  run.check_entries += op.a.entries();
+  run.final_rel = rel;
+  if (rel <= tol || !std::isfinite(rel)) {
+    // A warm start that already meets the target (the same map re-solved) needs no
+    // hierarchy: building one would cost more than the check.
+    run.status = rel <= tol ? SolveStatus::kConverged : SolveStatus::kBreakdown;
+    if (!std::isfinite(rel)) run.message = "multigrid: the starting field has NaN";
+    return run;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const Multigrid mg(op, params.multigrid, run.setup_entries);
   run.setup_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.entries = run.setup_entries;
+  run.entries += run.setup_entries;
   run.levels = mg.levels();
-  const int max_it = default_max_iterations(params);
-  const double tol = params.tolerance;
 
-  Eigen::VectorXd r;
-  double rel = residual(op.a, op.b, x, r) / op.b_norm;
-  run.entries += op.a.entries();
-  run.check_entries += op.a.entries();
+  Eigen::VectorXd r = r0;
   bool use_krylov = params.multigrid.krylov != Krylov::kNone;
   Eigen::VectorXd previous;
   while (!use_krylov && rel > tol && run.iterations < max_it) {
@@ -263,6 +281,7 @@ SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, Ei
     run.last_change = max_relative_change(x, previous);
     if (!std::isfinite(rel)) {
       x = previous;
+      run.final_rel = std::numeric_limits<double>::quiet_NaN();
       run.status = SolveStatus::kBreakdown;
       run.message = "multigrid: the residual became NaN or infinite";
       return run;
@@ -278,14 +297,19 @@ SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, Ei
     if (params.multigrid.krylov == Krylov::kBiCGStab) {
       run.iterations +=
           bicgstab(op, mg, tol, max_it - run.iterations, x, run.entries, true_rel, run.last_change);
+      if (true_rel > tol) {
+        residual(op.a, op.b, x, r);  // GMRES starts from the residual of BiCGStab's x
+        run.entries += op.a.entries();
+      }
     }
     if (true_rel > tol && run.iterations < max_it) {
       // GMRES (also after a BiCGStab breakdown, from its last finite iterate).
       run.iterations += gmres(op, mg, tol, max_it - run.iterations, params.multigrid.gmres_restart,
-                              x, run.entries, true_rel, run.last_change);
+                              x, r, run.entries, true_rel, run.last_change);
     }
     rel = true_rel;
   }
+  run.final_rel = rel;  // b - A x of the returned x (NaN: solve_dirichlet recomputes)
   if (!std::isfinite(rel)) {
     run.status = SolveStatus::kBreakdown;
     run.message = "multigrid: BiCGStab broke down";

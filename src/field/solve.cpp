@@ -182,13 +182,18 @@ SolveSummary solve_dirichlet(HarmonicField& field, const SolverParams& params,
                              const HarmonicField* warm_start) {
   params.validate();
   const auto t0 = Clock::now();
-  ThreadScope threads(params.threads);
   SolveSummary s;
   s.solver = params.type;
   s.stop_rule = params.effective_stop_rule();
-  s.threads = params.type == SolverType::kGaussSeidel ? 1 : omp_get_max_threads();
 
   const detail::DomainOperator op = detail::build_operator(field);
+  // Serial below parallel_min_unknowns (see solver_params.hpp). Eigen's dense and sparse LU
+  // of multigrid's coarsest level read the same OpenMP setting.
+  int threads = params.threads;
+  if (threads == 0 && op.a.n < params.parallel_min_unknowns) threads = 1;
+  if (params.type == SolverType::kGaussSeidel) threads = 1;
+  ThreadScope thread_scope(threads);
+  s.threads = omp_get_max_threads();
   if (!every_unknown_reaches_dirichlet(op)) {
     throw InvalidArgument(
         "field: some interior cells reach no Dirichlet cell (a pure Neumann region has no "
@@ -215,18 +220,19 @@ SolveSummary solve_dirichlet(HarmonicField& field, const SolverParams& params,
   }
   Eigen::VectorXd r;
   const bool parallel = params.type != SolverType::kGaussSeidel;
+  // The solvers' first residual check: computed once here, counted as work by the solver.
   s.initial_relative_residual = detail::residual(op.a, op.b, x, r, parallel) / op.b_norm;
 
   detail::SolverRun run;
   switch (params.type) {
     case SolverType::kGaussSeidel:
-      run = detail::run_gauss_seidel(op, params, x);
+      run = detail::run_gauss_seidel(op, params, s.initial_relative_residual, x);
       break;
     case SolverType::kSor:
-      run = detail::run_sor(op, params, x);
+      run = detail::run_sor(op, params, s.initial_relative_residual, x);
       break;
     case SolverType::kMultigrid:
-      run = detail::run_multigrid(op, params, x);
+      run = detail::run_multigrid(op, params, s.initial_relative_residual, r, x);
       break;
   }
   detail::scatter(op, x, field);
@@ -238,7 +244,11 @@ SolveSummary solve_dirichlet(HarmonicField& field, const SolverParams& params,
   s.setup_work_units = run.setup_entries / unit;
   s.check_work_units = run.check_entries / unit;
   s.voxel_updates = static_cast<std::uint64_t>(std::llround(s.work_units * op.a.n));
-  s.relative_residual = detail::residual(op.a, op.b, x, r, parallel) / op.b_norm;
+  // The true residual of the returned field: the solver's own last check when it computed
+  // one from exactly this x (b - A x, not a recursive estimate), else computed here.
+  s.relative_residual = std::isfinite(run.final_rel)
+                            ? run.final_rel
+                            : detail::residual(op.a, op.b, x, r, parallel) / op.b_norm;
   if (params.type == SolverType::kGaussSeidel) {
     s.max_relative_change = run.last_change;  // the paper's stop statistic, Eq. (10)
   } else {

@@ -108,8 +108,12 @@ void SolverParams::validate() const {
                           std::to_string(sor_omega));
   }
   if (threads < 0 || threads > 1024) {
-    throw InvalidArgument("solver.threads must be in 0..1024 (0: OpenMP default), got " +
+    throw InvalidArgument("solver.threads must be in 0..1024 (0: automatic), got " +
                           std::to_string(threads));
+  }
+  if (parallel_min_unknowns < 0) {
+    throw InvalidArgument("solver.parallel_min_unknowns must be >= 0, got " +
+                          std::to_string(parallel_min_unknowns));
   }
   if (stop_rule == StopRule::kMaxRelativeChange && type == SolverType::kMultigrid) {
     throw InvalidArgument(

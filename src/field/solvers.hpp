@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 
 #include "field/operator.hpp"
@@ -20,6 +21,9 @@ struct SolverRun {
   double check_entries = 0.0;  ///< of which residual checks
   double setup_time_s = 0.0;
   double last_change = 0.0;  ///< Eq. (10) of the last iteration
+  /// ||b - A x|| / ||b|| of the returned x when the solver computed it from exactly that x
+  /// (NaN otherwise: solve_dirichlet then computes it).
+  double final_rel = std::numeric_limits<double>::quiet_NaN();
   int levels = 1;
   double omega = 1.0;
 };
@@ -42,10 +46,15 @@ class ResidualSchedule {
   double last_rel_ = 0.0;
 };
 
-SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params,
+/// Each improves x in place; initial_rel is ||b - A x|| / ||b|| of the x passed in (computed
+/// by the caller, counted as the solver's first residual check). run_multigrid also takes
+/// that residual r0 = b - A x.
+SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params, double initial_rel,
                            Eigen::VectorXd& x);
-SolverRun run_sor(const DomainOperator& op, const SolverParams& params, Eigen::VectorXd& x);
-SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, Eigen::VectorXd& x);
+SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double initial_rel,
+                  Eigen::VectorXd& x);
+SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, double initial_rel,
+                        const Eigen::VectorXd& r0, Eigen::VectorXd& x);
 
 /// The relaxation factor chosen for sor when params.sor_omega is 0.
 double auto_sor_omega(const DomainOperator& op, bool two_d);

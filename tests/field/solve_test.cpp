@@ -2,6 +2,7 @@
 // rule, warm starts across grids, and multigrid's robustness on thin walls, scattered
 // Dirichlet cells and 2D grids.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "field/multigrid.hpp"
 #include "field/operator.hpp"
@@ -95,6 +96,51 @@ TEST(Solve, WarmStartFromTheSameFieldNeedsNoIteration) {
   EXPECT_TRUE(s.converged());
   EXPECT_EQ(s.iterations, 0);
   EXPECT_LE(s.initial_relative_residual, 1e-6);
+  // Only the residual check is paid: no multigrid hierarchy is built for a field that
+  // already meets the target.
+  EXPECT_DOUBLE_EQ(s.setup_work_units, 0.0);
+  EXPECT_LE(s.work_units, 1.0 + 1e-12);
+  EXPECT_EQ(s.relative_residual, s.initial_relative_residual);
+}
+
+TEST(Solve, ReportedResidualIsTheTrueResidualOfTheReturnedField) {
+  // The solvers hand back the residual of their last check instead of recomputing it: it
+  // must be b - A phi of exactly the field returned, for every solver and stop rule.
+  const DenseGrid g = testing::random_world(5, {20, 18, 12});
+  const auto sensor = testing::random_free_cell(g, 1);
+  ASSERT_TRUE(sensor);
+  for (const SolverType t : {SolverType::kGaussSeidel, SolverType::kSor, SolverType::kMultigrid}) {
+    for (const StopRule rule : {StopRule::kAuto, StopRule::kRelativeResidual}) {
+      SolverParams p;
+      p.type = t;
+      p.stop_rule = rule;
+      p.max_iterations = t == SolverType::kMultigrid ? 3 : 40;  // also the unconverged case
+      HarmonicField f;
+      const SolveSummary s = solve_harmonic(g, *sensor, p, f);
+      if (s.status == SolveStatus::kSensorOnFrontier || s.status == SolveStatus::kNoFrontier) {
+        GTEST_SKIP() << "the random world has nothing to solve";
+      }
+      const detail::DomainOperator op = detail::build_operator(f);
+      Eigen::VectorXd r;
+      const double rel = detail::residual(op.a, op.b, detail::gather(op, f), r) / op.b_norm;
+      EXPECT_NEAR(s.relative_residual, rel, 1e-12 * std::max(1.0, rel)) << to_string(t);
+    }
+  }
+}
+
+TEST(Solve, SmallSystemsRunOnOneThreadUnlessTold) {
+  const DenseGrid g = room_with_frontier();
+  SolverParams p;  // threads 0: automatic
+  HarmonicField f;
+  EXPECT_EQ(solve_harmonic(g, CellIndex(2, 5, 2), p, f).threads, 1);
+  p.parallel_min_unknowns = 0;  // always OpenMP's default
+  EXPECT_EQ(solve_harmonic(g, CellIndex(2, 5, 2), p, f).threads, omp_get_max_threads());
+  p.threads = 2;
+  EXPECT_EQ(solve_harmonic(g, CellIndex(2, 5, 2), p, f).threads, 2);
+  p.type = SolverType::kGaussSeidel;  // the paper's baseline stays serial
+  EXPECT_EQ(solve_harmonic(g, CellIndex(2, 5, 2), p, f).threads, 1);
+  p.parallel_min_unknowns = -1;
+  EXPECT_THROW(p.validate(), InvalidArgument);
 }
 
 TEST(Solve, WarmStartMapsByWorldPositionAfterTheMapGrew) {

@@ -72,8 +72,16 @@ struct SolverParams {
   int max_iterations = 0;
   /// SOR relaxation factor in (0, 2); 0: chosen from the domain's size (see sor.cpp).
   double sor_omega = 0.0;
-  /// OpenMP threads for sor and multigrid; 0: OpenMP's default. gauss-seidel is serial.
+  /// OpenMP threads for sor and multigrid; 0: automatic (one thread below
+  /// parallel_min_unknowns, OpenMP's default above). gauss-seidel is always serial.
   int threads = 0;
+  /// With threads = 0, a system with fewer unknowns than this is solved on one thread. A
+  /// multigrid cycle enters dozens of short parallel loops (every level, every colour); below
+  /// a few hundred thousand unknowns each loop lasts tens of microseconds, less than OpenMP's
+  /// fork and barrier, and on a loaded machine (a simulator's worker threads, other jobs) a
+  /// barrier waits for a descheduled thread for milliseconds: measured on the 51^3 room with
+  /// one core busy, 2 threads took 0.3-0.8 s per solve where 1 took 0.03-0.13 s.
+  int parallel_min_unknowns = 250000;
   MultigridParams multigrid;
 
   /// Throws InvalidArgument naming the field.
