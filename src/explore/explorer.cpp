@@ -367,6 +367,7 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
     row.solve_iterations = plan.solve_iterations;
     row.solve_time_s = plan.solve_time_s;
     row.planning_ops = plan.planning_ops;
+    row.fallbacks = plan.fallbacks;
 
     if (params_.snapshot_every > 0 && (r.scans - 1) % params_.snapshot_every == 0) {
       r.snapshots.push_back(take_snapshot(r.scans, grid, here, planner_, plan.path));

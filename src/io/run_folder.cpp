@@ -144,11 +144,11 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
     const fs::path p = dir / "trace.csv";
     auto out = open_out(p);
     out << "scan,length_m,frontier_cells,surface_fraction,volume_fraction,solve_iterations,"
-           "solve_time_s,planning_ops,integration_ops\n";
+           "solve_time_s,planning_ops,integration_ops,fallbacks\n";
     for (const auto& t : r.trace) {
       out << t.scan << ',' << t.length_m << ',' << t.frontier_cells << ',' << t.surface_fraction
           << ',' << t.volume_fraction << ',' << t.solve_iterations << ',' << t.solve_time_s << ','
-          << t.planning_ops << ',' << t.integration_ops << '\n';
+          << t.planning_ops << ',' << t.integration_ops << ',' << t.fallbacks << '\n';
     }
     check_written(out, p);
   }

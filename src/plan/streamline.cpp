@@ -111,6 +111,26 @@ class Follower {
     return Eigen::Vector3d(d / n);
   }
 
+  // The mirrored stencil (Eq. (9)) reflects the field about the centre plane of every cell
+  // beside a wall, so the continuous streamline of the discrete field never crosses that
+  // plane (the normal gradient vanishes on it). A step that overshoots into the half cell
+  // between the plane and the wall is integration error: project it back onto the plane,
+  // where the path then slides along the wall as the field does, instead of creeping along
+  // the wall face into the edges and corners of the free space.
+  Eigen::Vector3d onto_mirror_planes(const Eigen::Vector3d& p) const {
+    Eigen::Vector3d u = (p - f_.origin_m()) / h_;
+    const CellIndex c(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+                      static_cast<int>(std::floor(u.z())));
+    for (int a = 0; a < (f_.is_2d() ? 2 : 3); ++a) {
+      const double frac = u[a] - c[a];
+      if ((frac > 0.5 && f_.role(c + map::kFaceNeighbours[2 * a]) == CellRole::kWall) ||
+          (frac < 0.5 && f_.role(c + map::kFaceNeighbours[2 * a + 1]) == CellRole::kWall)) {
+        u[a] = c[a] + 0.5;
+      }
+    }
+    return f_.origin_m() + u * h_;
+  }
+
   struct Move {
     enum Kind { kMoved, kReached, kBlocked } kind = kBlocked;
     Eigen::Vector3d point;
@@ -125,7 +145,10 @@ class Follower {
       if (d.norm() < 1e-6 * h_) break;
       int blocked_axis = -1;
       Move m;
-      if (walk(p, d, m, blocked_axis)) return m;
+      if (walk(p, d, m, blocked_axis)) {
+        if (m.kind == Move::kMoved) m.point = onto_mirror_planes(m.point);
+        return m;
+      }
       if (blocked_axis < 0) break;
       d[blocked_axis] = 0.0;
     }
@@ -353,7 +376,18 @@ Streamline follow_streamline(const map::DenseGrid& grid, const field::HarmonicFi
     if (static_cast<int>(window.size()) > params.progress_window_steps) {
       const double old = window.front();
       window.pop_front();
-      if (!(v < old)) fall_back("no progress");  // phi has not fallen: a cycle
+      if (!(v < old)) {
+        if (fw.concave_corner(*f.cell_of(p))) {
+          // Along the edge where two walls' mirror planes meet, the interpolated field can
+          // flatten out between cell centres (the same stagnation as a corner): one cell of
+          // steepest descent, which on a converged field always finds a lower neighbour.
+          ++out.corner_turns;
+          discrete_left = 1;
+          window.clear();
+        } else {
+          fall_back("no progress");  // phi has not fallen: a cycle
+        }
+      }
     }
   }
   out.status = StreamlineStatus::kMaxSteps;

@@ -83,9 +83,8 @@ TEST(Explorer, HarmonicCompletesASmallWorld) {
   EXPECT_EQ(r.termination, Termination::kComplete) << r.message;
   EXPECT_GE(r.explored_surface_fraction, 0.99);
   EXPECT_GE(r.explored_volume_fraction, 0.95);
-  // The streamline guard may step in where a path slides into a wall corner, but not on
-  // most plans (see the closing note of issue 5: fallbacks are not yet 0 everywhere).
-  EXPECT_LT(r.fallbacks, r.replans);
+  // On a converged field the streamline never needs its guard.
+  EXPECT_EQ(r.fallbacks, 0);
   EXPECT_GT(r.scans, 3);
   EXPECT_GT(r.path_length_m, 1.0);
   EXPECT_EQ(static_cast<int>(r.trace.size()), r.scans);
@@ -184,6 +183,73 @@ TEST(Explorer, EnclosedStartIsCompleteAfterOneScan) {
   EXPECT_EQ(r.termination, Termination::kComplete) << r.message;
   EXPECT_EQ(r.scans, 1);
   EXPECT_DOUBLE_EQ(r.path_length_m, 0.0);
+}
+
+// A source whose pose estimate is the true pose shifted by a fixed offset (a biased
+// tracker), and which records the poses it is handed between scans.
+class OffsetPoseSource : public DepthSource {
+ public:
+  OffsetPoseSource(DepthSource& inner, Eigen::Vector3d offset) : inner_(inner), offset_(offset) {}
+  PinholeIntrinsics intrinsics() const override { return inner_.intrinsics(); }
+  double max_range_m() const override { return inner_.max_range_m(); }
+  Scan capture(const Eigen::Isometry3d& T) override {
+    Scan scan = inner_.capture(T);
+    scan.T_world_camera.pretranslate(offset_);
+    seen.push_back(T);
+    scans.push_back(seen.size() - 1);
+    return scan;
+  }
+  void pass_through(const Eigen::Isometry3d& T) override { seen.push_back(T); }
+  double pass_spacing_m() const override { return 0.1; }
+  double pass_spacing_deg() const override { return 5.0; }
+
+  std::vector<Eigen::Isometry3d> seen;  // every pose handed over, in order
+  std::vector<std::size_t> scans;       // which of them were captures
+
+ private:
+  DepthSource& inner_;
+  Eigen::Vector3d offset_;
+};
+
+double turn_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180.0 / M_PI;
+}
+
+TEST(Explorer, IntegratesAtTheEstimatedPoseAndHandsOverTheMotionInSmallSteps) {
+  const sim::WorldSpec spec = small_world();
+  Rig rig(spec);
+  rig.params.max_scans = 12;
+  const Eigen::Vector3d offset(0.04, -0.03, 0.0);  // 5 cm of error at every scan
+  OffsetPoseSource biased(rig.source, offset);
+  auto planner = make_planner("harmonic", config_for(spec));
+  Explorer explorer(rig.params, biased, *planner, rig.probe());
+  const ExplorationResult r = explorer.run(spec.start.position, 0.0, 0.0);
+  ASSERT_GE(r.scans, 2);
+  EXPECT_NEAR(r.ate_m, offset.norm(), 1e-9);
+  EXPECT_NEAR(r.drift_percent, 100.0 * offset.norm() / r.path_length_m, 1e-6);
+  EXPECT_EQ(r.pose_failures, 0);
+  // The loop believed the camera was at the estimate; the true camera is where it moved.
+  for (const auto& p : r.path) {
+    if (!p.scan) continue;
+    EXPECT_NEAR((p.estimated_position - p.position - offset).norm(), 0.0, 1e-9);
+  }
+  // Every capture was at a true scan pose of the path, and between scans the source saw the
+  // motion in steps of at most its spacing (the first capture is the start).
+  ASSERT_EQ(static_cast<int>(biased.scans.size()), r.scans);
+  ASSERT_GT(biased.seen.size(), biased.scans.size());
+  for (std::size_t i = 1; i < biased.seen.size(); ++i) {
+    const Eigen::Isometry3d& a = biased.seen[i - 1];
+    const Eigen::Isometry3d& b = biased.seen[i];
+    EXPECT_LE((b.translation() - a.translation()).norm(), 0.1 + 1e-9) << i;
+    EXPECT_LE(turn_deg(a, b), 5.0 * std::sqrt(2.0) + 1e-6) << i;
+  }
+  std::size_t k = 0;
+  for (const auto& p : r.path) {
+    if (!p.scan) continue;
+    ASSERT_LT(k, biased.scans.size());
+    EXPECT_NEAR((biased.seen[biased.scans[k]].translation() - p.position).norm(), 0.0, 1e-12);
+    ++k;
+  }
 }
 
 TEST(Explorer, BadParametersAreErrors) {

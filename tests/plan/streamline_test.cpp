@@ -113,6 +113,48 @@ TEST(Streamline, FollowsALongWindingCorridorPastItsSideRooms) {
   EXPECT_LT(s.length_m, 1.2 * (10 * 100 + 9 * 8) * c.grid.cell_m());
 }
 
+// True if p lies on the free side of the mirror plane (the centre plane, Eq. (9)) of every
+// wall beside its cell.
+bool inside_mirror_planes(const DenseGrid& g, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d u = (p - g.origin_m()) / g.cell_m();
+  const CellIndex c(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+                    static_cast<int>(std::floor(u.z())));
+  for (int a = 0; a < 3; ++a) {
+    const double frac = u[a] - c[a];
+    CellIndex up = c, down = c;
+    ++up[a];
+    --down[a];
+    const bool wall_up = !g.contains(up) || g.state(up) == CellState::kOccupied;
+    const bool wall_down = !g.contains(down) || g.state(down) == CellState::kOccupied;
+    if ((wall_up && frac > 0.5 + 1e-9) || (wall_down && frac < 0.5 - 1e-9)) return false;
+  }
+  return true;
+}
+
+TEST(Streamline, SlidesAlongAFloorAndIntoAnEdgeWithoutCrossingTheMirrorPlanes) {
+  // A long low hall whose only frontier is a low gap in the far corner by one side wall. The
+  // camera starts 2 cm above the floor and 2 cm from the side wall (where a walk along an
+  // earlier path may leave it): the path must come onto the mirror planes at once, stay on
+  // their free side all along the floor-wall edge, and not stall.
+  DenseGrid g({40, 10, 8}, Eigen::Vector3d::Zero(), 0.2, CellState::kFree);
+  testing::fill_box(g, {0, 0, 0}, {39, 9, 0}, CellState::kOccupied);   // floor
+  testing::fill_box(g, {0, 0, 0}, {39, 0, 7}, CellState::kOccupied);   // side wall y-
+  testing::fill_box(g, {39, 1, 1}, {39, 9, 7}, CellState::kOccupied);  // end wall
+  testing::fill_box(g, {39, 1, 1}, {39, 2, 2}, CellState::kUnknown);   // ... with a low gap
+  const Eigen::Vector3d start(1.1, 0.22, 0.22);
+  ASSERT_FALSE(inside_mirror_planes(g, start));
+  const HarmonicPlan plan = plan_harmonic_path(g, start, converged());
+  const Streamline& s = plan.streamline;
+  ASSERT_TRUE(s.reached_frontier) << s.message;
+  EXPECT_EQ(plan.total_fallbacks, 0);
+  expect_stays_in_free_space(g, s);
+  for (std::size_t k = 1; k < s.points.size(); ++k) {
+    EXPECT_TRUE(inside_mirror_planes(g, s.points[k])) << k << ": " << s.points[k].transpose();
+  }
+  EXPECT_LE(s.target_cell.z(), 2);
+  EXPECT_LE(s.target_cell.y(), 2);
+}
+
 TEST(Streamline, GuardFallsBackOnAFieldWithALocalMinimum) {
   DenseGrid g({30, 20, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   testing::fill_box(g, {29, 0, 0}, {29, 19, 0}, CellState::kUnknown);

@@ -95,6 +95,7 @@ struct TraceRow {
   double solve_time_s = 0.0;
   std::uint64_t planning_ops = 0;
   std::uint64_t integration_ops = 0;
+  int fallbacks = 0;  ///< streamline fallbacks of this scan's plan
 };
 
 /// A horizontal slice through the planning grid at a scan, for the field figure (Fig. 2c).
