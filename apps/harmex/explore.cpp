@@ -5,16 +5,20 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
 #include "harmex/explore/sim_depth_source.hpp"
+#include "harmex/explore/stereo_depth_source.hpp"
+#include "harmex/explore/vo_stereo_source.hpp"
 #include "harmex/io/run_folder.hpp"
 #include "harmex/io/world_file.hpp"
 #include "harmex/sim/depth_camera.hpp"
 #include "harmex/sim/ground_truth.hpp"
+#include "harmex/sim/stereo_camera.hpp"
 #include "harmex/sim/world.hpp"
 
 namespace harmex::cli {
@@ -33,7 +37,29 @@ struct ExploreOptions {
   bool quiet = false;
   bool report = false;
   int snapshot_every = 10;
+  std::string sensor = "depth";  ///< depth (the simulator's depth camera) or stereo
+  std::string matcher = "sad5";  ///< the stereo matcher (--sensor stereo)
+  std::string pose = "true";     ///< true (the simulator's) or vo (visual odometry)
 };
+
+/// Checks the sensor flags; a bad combination is an InvalidArgument (exit 2).
+void check_sensor_options(const ExploreOptions& o) {
+  if (o.sensor != "depth" && o.sensor != "stereo") {
+    throw InvalidArgument("--sensor: expected depth or stereo, got '" + o.sensor + "'");
+  }
+  if (o.pose != "true" && o.pose != "vo") {
+    throw InvalidArgument("--pose: expected true or vo, got '" + o.pose + "'");
+  }
+  try {
+    (void)sense::parse_matcher_kind(o.matcher);
+  } catch (const InvalidArgument&) {
+    throw InvalidArgument("--matcher: expected sad5, sad1, bm or sgbm, got '" + o.matcher + "'");
+  }
+  if (o.pose == "vo" && o.sensor != "stereo") {
+    throw InvalidArgument("--pose vo: needs --sensor stereo (visual odometry runs on the stereo " +
+                          std::string("images)"));
+  }
+}
 
 std::string progress_line(const explore::ExplorationResult& r, double elapsed_s) {
   std::ostringstream s;
@@ -57,7 +83,7 @@ void print_summary(std::ostream& os, const io::RunInfo& info, const explore::Exp
     return f.str();
   };
   os << "harmex explore: " << info.world << ", planner " << info.planner << ", seed " << info.seed
-     << " (" << info.mode << ")\n";
+     << " (" << info.mode << ", sensor " << info.sensor << ", pose " << info.pose << ")\n";
   row("termination", std::string(explore::to_string(r.termination)) + " (" + r.message + ")");
   row("path length", num(r.path_length_m, 2) + " m");
   row("scans", std::to_string(r.scans));
@@ -67,6 +93,11 @@ void print_summary(std::ostream& os, const io::RunInfo& info, const explore::Exp
   row("explored volume", num(100.0 * r.explored_volume_fraction, 2) + " %");
   row("frontier cells left", std::to_string(r.frontier_cells_left));
   row("streamline fallbacks", std::to_string(r.fallbacks));
+  if (info.pose == "vo") {
+    row("trajectory error (ATE)", num(r.ate_m, 3) + " m");
+    row("drift", num(r.drift_percent, 2) + " % of the path");
+    row("scans without a pose", std::to_string(r.pose_failures));
+  }
   row("time (sense/integrate/grid/solve/plan)",
       num(r.time_s.sense, 2) + " / " + num(r.time_s.integrate, 2) + " / " + num(r.time_s.grid, 2) +
           " / " + num(r.time_s.solve, 2) + " / " + num(r.time_s.plan, 2) + " s");
@@ -75,13 +106,34 @@ void print_summary(std::ostream& os, const io::RunInfo& info, const explore::Exp
 }
 
 int run_explore(const ExploreOptions& o) {
+  check_sensor_options(o);
   const std::string world_file = resolve_world(o.world);
   sim::WorldSpec spec = io::load_world(world_file);
   if (o.mode_2d) spec.mode_2d = true;
   const sim::World world = sim::World::build(spec);
   const sim::GroundTruth truth(world);
+  // The sensor: the depth camera, or rendered stereo with true or VO poses. Stereo depth is
+  // integrated at the world camera's width x height (downsampled from the stereo images).
   sim::DepthCamera camera(world, spec.camera, o.seed);
-  explore::SimDepthSource sensor(camera);
+  sim::StereoCamera stereo_camera(world, spec.camera, o.seed);
+  explore::StereoDepthParams stereo;
+  stereo.matcher.kind = sense::parse_matcher_kind(o.matcher);
+  std::unique_ptr<explore::DepthSource> source;
+  explore::VoStereoSource* vo_source = nullptr;
+  if (o.sensor == "depth") {
+    source = std::make_unique<explore::SimDepthSource>(camera);
+  } else if (o.pose == "true") {
+    source = std::make_unique<explore::StereoDepthSource>(
+        stereo_camera, spec.camera.width, spec.camera.height, spec.camera.max_range_m, stereo);
+  } else {
+    explore::VoStereoParams vp;
+    vp.depth = stereo;
+    auto vo = std::make_unique<explore::VoStereoSource>(
+        stereo_camera, spec.camera.width, spec.camera.height, spec.camera.max_range_m, vp);
+    vo_source = vo.get();
+    source = std::move(vo);
+  }
+  explore::DepthSource& sensor = *source;
 
   explore::PlannerConfig pc;
   pc.intrinsics = spec.camera.intrinsics();
@@ -105,11 +157,15 @@ int run_explore(const ExploreOptions& o) {
   info.planner = o.planner;
   info.mode = spec.mode_2d ? "2d" : "3d";
   info.seed = o.seed;
+  info.sensor = o.sensor;
+  info.pose = o.pose;
   info.resolution_m = spec.resolution_m;
   info.bounds = spec.bounds;
-  const std::string out = !o.out.empty() ? o.out
-                                         : "runs/" + spec.name + "-" + o.planner + "-" +
-                                               std::to_string(o.seed) + (spec.mode_2d ? "-2d" : "");
+  const std::string out =
+      !o.out.empty() ? o.out
+                     : "runs/" + spec.name + "-" + o.planner + "-" + std::to_string(o.seed) +
+                           (spec.mode_2d ? "-2d" : "") + (o.sensor == "stereo" ? "-stereo" : "") +
+                           (o.pose == "vo" ? "-vo" : "");
 
   const bool tty = isatty(STDOUT_FILENO) != 0;
   explore::ProgressCallback progress;
@@ -132,6 +188,12 @@ int run_explore(const ExploreOptions& o) {
   if (!o.quiet && tty) std::cout << "\n";
   io::write_run_folder(out, info, result);
   if (!o.quiet) print_summary(std::cout, info, result, out);
+  if (!o.quiet && vo_source != nullptr) {
+    const explore::VoSourceStats& v = vo_source->stats();
+    std::cout << "  " << std::left << std::setw(28) << "vo frames (failed)"
+              << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
+              << "\n";
+  }
 
   if (o.report) {
     const std::string script = scripts_dir() + "/plot_run.py";
@@ -165,6 +227,14 @@ void add_explore_command(CLI::App& app, int& exit_code) {
   sub->add_option("--snapshot-every", opts->snapshot_every,
                   "Keep a field snapshot every K scans for the report (0: none)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--sensor", opts->sensor,
+                  "depth (the simulator's depth camera) or stereo (rendered pairs, matched)")
+      ->capture_default_str();
+  sub->add_option("--matcher", opts->matcher, "Stereo matcher: sad5, sad1, bm or sgbm")
+      ->capture_default_str();
+  sub->add_option("--pose", opts->pose,
+                  "true (the simulator's pose) or vo (stereo visual odometry; --sensor stereo)")
       ->capture_default_str();
   sub->add_flag("--quiet", opts->quiet, "No progress line or summary");
   sub->add_flag("--report", opts->report, "Draw the report's figures (scripts/plot_run.py)");

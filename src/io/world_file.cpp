@@ -138,6 +138,11 @@ class Reader {
     constexpr const char* kShape = "{min: [x, y, z], max: [x, y, z]}";
     expect_map(node, key, kShape);
     check_keys(node, key, {"min", "max"});
+    return corners(node, key);
+  }
+
+  /// The min and max of a box map whose keys were checked.
+  Eigen::AlignedBox3d corners(const YAML::Node& node, const std::string& key) const {
     const Eigen::Vector3d lo = vec3(required(node, key, "min", "[x, y, z]"), join(key, "min"));
     const Eigen::Vector3d hi = vec3(required(node, key, "max", "[x, y, z]"), join(key, "max"));
     return {lo, hi};
@@ -157,6 +162,18 @@ class Reader {
     return p.string();
   }
 
+  /// A solid's optional `texture: noise | none` (default noise).
+  sim::Texture texture(const YAML::Node& body, const std::string& key) const {
+    const YAML::Node node = body["texture"];
+    if (!node) return sim::Texture::kNoise;
+    const std::string k = join(key, "texture");
+    if (!node.IsScalar()) fail(k, "expected noise or none, got " + describe(node));
+    const std::string t = node.Scalar();
+    if (t == "noise") return sim::Texture::kNoise;
+    if (t == "none") return sim::Texture::kNone;
+    fail(k, "expected noise or none, got '" + t + "'");
+  }
+
   sim::Solid solid(const YAML::Node& node, const std::string& key) const {
     constexpr const char* kShape = "with one key: box, octomap or mesh";
     expect_map(node, key, kShape);
@@ -168,17 +185,23 @@ class Reader {
     const std::string kind = node.begin()->first.Scalar();
     const YAML::Node body = node.begin()->second;
     const std::string k = join(key, kind);
-    if (kind == "box") return sim::BoxSolid{box(body, k)};
-    if (kind == "octomap") {
-      expect_map(body, k, "{file: <.bt or .ot file>}");
-      check_keys(body, k, {"file"});
-      return sim::OctomapSolid{
-          file(required(body, k, "file", "a .bt or .ot file"), join(k, "file"))};
+    if (kind == "box") {
+      expect_map(body, k, "{min: [x, y, z], max: [x, y, z], texture: noise|none}");
+      check_keys(body, k, {"min", "max", "texture"});
+      return sim::BoxSolid{corners(body, k), texture(body, k)};
     }
-    constexpr const char* kMeshShape = "{file: <.obj or .ply>, scale: s, translation: [x, y, z]}";
+    if (kind == "octomap") {
+      expect_map(body, k, "{file: <.bt or .ot file>, texture: noise|none}");
+      check_keys(body, k, {"file", "texture"});
+      return sim::OctomapSolid{
+          file(required(body, k, "file", "a .bt or .ot file"), join(k, "file")), texture(body, k)};
+    }
+    constexpr const char* kMeshShape =
+        "{file: <.obj or .ply>, scale: s, translation: [x, y, z], texture: noise|none}";
     expect_map(body, k, kMeshShape);
-    check_keys(body, k, {"file", "scale", "translation"});
+    check_keys(body, k, {"file", "scale", "translation", "texture"});
     sim::MeshSolid mesh;
+    mesh.texture = texture(body, k);
     mesh.file = file(required(body, k, "file", "an .obj or .ply file"), join(k, "file"));
     mesh.scale = number_or(body, k, "scale", 1.0);
     if (body["translation"]) mesh.translation = vec3(body["translation"], join(k, "translation"));
@@ -217,14 +240,25 @@ class Reader {
 
     if (const YAML::Node camera = root["camera"]) {
       expect_map(camera, "camera",
-                 "{width, height, hfov_deg, max_range_m, depth_noise} (all optional)");
-      check_keys(camera, "camera", {"width", "height", "hfov_deg", "max_range_m", "depth_noise"});
+                 "{width, height, hfov_deg, max_range_m, depth_noise, baseline_m, stereo_width, "
+                 "stereo_height, image_noise_grey} (all optional)");
+      check_keys(camera, "camera",
+                 {"width", "height", "hfov_deg", "max_range_m", "depth_noise", "baseline_m",
+                  "stereo_width", "stereo_height", "image_noise_grey"});
       sim::CameraParams& c = spec.camera;
       if (camera["width"]) c.width = integer(camera["width"], "camera.width");
       if (camera["height"]) c.height = integer(camera["height"], "camera.height");
       c.hfov_deg = number_or(camera, "camera", "hfov_deg", c.hfov_deg);
       c.max_range_m = number_or(camera, "camera", "max_range_m", c.max_range_m);
       c.depth_noise = number_or(camera, "camera", "depth_noise", c.depth_noise);
+      c.baseline_m = number_or(camera, "camera", "baseline_m", c.baseline_m);
+      if (camera["stereo_width"]) {
+        c.stereo_width = integer(camera["stereo_width"], "camera.stereo_width");
+      }
+      if (camera["stereo_height"]) {
+        c.stereo_height = integer(camera["stereo_height"], "camera.stereo_height");
+      }
+      c.image_noise_grey = number_or(camera, "camera", "image_noise_grey", c.image_noise_grey);
     }
     spec.scan_spacing_m = number_or(root, "", "scan_spacing_m", spec.scan_spacing_m);
     if (const YAML::Node mode = root["mode"]) {

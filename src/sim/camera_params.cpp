@@ -19,6 +19,11 @@ PinholeIntrinsics CameraParams::intrinsics() const {
   return PinholeIntrinsics::from_hfov(width, height, hfov_deg);
 }
 
+PinholeIntrinsics CameraParams::stereo_intrinsics() const {
+  validate();
+  return PinholeIntrinsics::from_hfov(stereo_width, stereo_height, hfov_deg);
+}
+
 void CameraParams::validate() const {
   if (width <= 0 || width > kMaxPixels) {
     throw InvalidArgument("camera.width: expected an integer in [1, " + std::to_string(kMaxPixels) +
@@ -37,6 +42,22 @@ void CameraParams::validate() const {
   }
   if (!(std::isfinite(depth_noise) && depth_noise >= 0.0)) {
     throw InvalidArgument("camera.depth_noise: expected a number >= 0, got " + fmt(depth_noise));
+  }
+  if (!(std::isfinite(baseline_m) && baseline_m > 0.0 && baseline_m <= 10.0)) {
+    throw InvalidArgument("camera.baseline_m: expected a number in (0, 10], got " +
+                          fmt(baseline_m));
+  }
+  if (stereo_width < 16 || stereo_width > kMaxPixels) {
+    throw InvalidArgument("camera.stereo_width: expected an integer in [16, " +
+                          std::to_string(kMaxPixels) + "], got " + std::to_string(stereo_width));
+  }
+  if (stereo_height < 16 || stereo_height > kMaxPixels) {
+    throw InvalidArgument("camera.stereo_height: expected an integer in [16, " +
+                          std::to_string(kMaxPixels) + "], got " + std::to_string(stereo_height));
+  }
+  if (!(std::isfinite(image_noise_grey) && image_noise_grey >= 0.0 && image_noise_grey <= 100.0)) {
+    throw InvalidArgument("camera.image_noise_grey: expected a number in [0, 100], got " +
+                          fmt(image_noise_grey));
   }
 }
 

@@ -245,6 +245,7 @@ struct World::Embree {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<RTCScene> mesh_scenes;  // one per mesh, for the inside (parity) test
+  std::vector<Texture> texture_of;    // by geometry ID of the main scene
 
   Embree() {
     // Two build threads: the machines this runs on are small and shared.
@@ -274,8 +275,10 @@ struct World::Embree {
     return s;
   }
 
-  void attach_quads(RTCScene s, const QuadSoup& soup) const {
-    if (soup.size() == 0) return;
+  /// Attaches the quads (if any) and returns their geometry ID (RTC_INVALID_GEOMETRY_ID if
+  /// there were none).
+  unsigned attach_quads(RTCScene s, const QuadSoup& soup) const {
+    if (soup.size() == 0) return RTC_INVALID_GEOMETRY_ID;
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
     auto* v =
         static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -285,11 +288,12 @@ struct World::Embree {
         g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), soup.size()));
     std::copy(soup.quads.begin(), soup.quads.end(), q);
     rtcCommitGeometry(g);
-    rtcAttachGeometry(s, g);
+    const unsigned id = rtcAttachGeometry(s, g);
     rtcReleaseGeometry(g);
+    return id;
   }
 
-  void attach_mesh(RTCScene s, const TriangleMesh& mesh) const {
+  unsigned attach_mesh(RTCScene s, const TriangleMesh& mesh) const {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
@@ -303,8 +307,16 @@ struct World::Embree {
       for (int a = 0; a < 3; ++a) t[3 * i + a] = static_cast<unsigned>(mesh.triangles[i][a]);
     }
     rtcCommitGeometry(g);
-    rtcAttachGeometry(s, g);
+    const unsigned id = rtcAttachGeometry(s, g);
     rtcReleaseGeometry(g);
+    return id;
+  }
+
+  /// Records the texture of a main-scene geometry.
+  void set_texture(unsigned geometry_id, Texture texture) {
+    if (geometry_id == RTC_INVALID_GEOMETRY_ID) return;
+    if (texture_of.size() <= geometry_id) texture_of.resize(geometry_id + 1, Texture::kNoise);
+    texture_of[geometry_id] = texture;
   }
 
   /// Nearest hit distance along the ray in (tnear, tfar], or a negative number.
@@ -341,14 +353,15 @@ World::World(const WorldSpec& spec) : spec_(spec) {
   }
   embree_ = std::make_unique<Embree>();
   embree_->scene = embree_->new_scene();
-  QuadSoup box_faces;
+  QuadSoup box_faces, blank_box_faces;  // textured and texture: none
   for (std::size_t i = 0; i < spec_.solids.size(); ++i) {
     const std::string key = "solids[" + std::to_string(i) + "]." + solid_kind(spec_.solids[i]);
     if (const auto* box = std::get_if<BoxSolid>(&spec_.solids[i])) {
       boxes_.push_back(box->box);
+      QuadSoup& soup = box->texture == Texture::kNone ? blank_box_faces : box_faces;
       for (int axis = 0; axis < 3; ++axis) {
         for (bool positive : {false, true}) {
-          box_faces.add_face(box->box.min(), box->box.max(), axis, positive);
+          soup.add_face(box->box.min(), box->box.max(), axis, positive);
         }
       }
     } else if (const auto* oct = std::get_if<OctomapSolid>(&spec_.solids[i])) {
@@ -362,7 +375,7 @@ World::World(const WorldSpec& spec) : spec_(spec) {
       emit_exposed_faces(voxel_sets_.back(), faces);
       stats_.octomap_cubes += voxel_sets_.back().num_occupied;
       stats_.octomap_faces += faces.size();
-      embree_->attach_quads(embree_->scene, faces);
+      embree_->set_texture(embree_->attach_quads(embree_->scene, faces), oct->texture);
     } else if (const auto* mesh_solid = std::get_if<MeshSolid>(&spec_.solids[i])) {
       try {
         meshes_.push_back(load_mesh(mesh_solid->file));
@@ -372,7 +385,7 @@ World::World(const WorldSpec& spec) : spec_(spec) {
       TriangleMesh& mesh = meshes_.back();
       mesh.transform(mesh_solid->scale, mesh_solid->translation);
       stats_.mesh_triangles += mesh.triangles.size();
-      embree_->attach_mesh(embree_->scene, mesh);
+      embree_->set_texture(embree_->attach_mesh(embree_->scene, mesh), mesh_solid->texture);
       RTCScene own = embree_->new_scene();
       embree_->mesh_scenes.push_back(own);
       embree_->attach_mesh(own, mesh);
@@ -380,10 +393,12 @@ World::World(const WorldSpec& spec) : spec_(spec) {
     }
   }
   stats_.boxes = boxes_.size();
-  embree_->attach_quads(embree_->scene, box_faces);
+  embree_->set_texture(embree_->attach_quads(embree_->scene, box_faces), Texture::kNoise);
+  embree_->set_texture(embree_->attach_quads(embree_->scene, blank_box_faces), Texture::kNone);
   rtcCommitScene(embree_->scene);
   embree_->check("building the scene");
-  stats_.primitives = box_faces.size() + stats_.octomap_faces + stats_.mesh_triangles;
+  stats_.primitives =
+      box_faces.size() + blank_box_faces.size() + stats_.octomap_faces + stats_.mesh_triangles;
 
   // The ground truth flood-fills from the start's cell (boxes were checked by validate()).
   const double res = spec_.resolution_m;
@@ -428,8 +443,9 @@ std::optional<double> World::raycast(const Eigen::Vector3d& origin, const Eigen:
   return static_cast<double>(t);
 }
 
-void World::raycast_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs,
-                        std::size_t n, double* distances) const {
+template <typename Store>
+void World::cast_packets(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs,
+                         std::size_t n, Store&& store) const {
   constexpr int kPacket = 8;
   const float inf = std::numeric_limits<float>::infinity();
   RTCIntersectContext context;
@@ -458,12 +474,35 @@ void World::raycast_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* un
       rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
     }
     rtcIntersect8(valid, embree_->scene, &context, &rh);
-    for (int j = 0; j < kPacket && first + j < n; ++j) {
-      distances[first + j] = rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID
-                                 ? std::numeric_limits<double>::infinity()
-                                 : static_cast<double>(rh.ray.tfar[j]);
-    }
+    for (int j = 0; j < kPacket && first + j < n; ++j) store(first + j, rh, j);
   }
+}
+
+void World::raycast_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs,
+                        std::size_t n, double* distances) const {
+  cast_packets(origin, unit_dirs, n, [&](std::size_t i, const RTCRayHit8& rh, int j) {
+    distances[i] = rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID
+                       ? std::numeric_limits<double>::infinity()
+                       : static_cast<double>(rh.ray.tfar[j]);
+  });
+}
+
+void World::raycast_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs,
+                        std::size_t n, SurfaceHit* hits) const {
+  const std::vector<Texture>& texture_of = embree_->texture_of;
+  cast_packets(origin, unit_dirs, n, [&](std::size_t i, const RTCRayHit8& rh, int j) {
+    SurfaceHit& h = hits[i];
+    const unsigned g = rh.hit.geomID[j];
+    if (g == RTC_INVALID_GEOMETRY_ID) {
+      h.distance = std::numeric_limits<double>::infinity();
+      h.normal.setZero();
+      h.texture = Texture::kNoise;
+      return;
+    }
+    h.distance = static_cast<double>(rh.ray.tfar[j]);
+    h.normal = Eigen::Vector3d(rh.hit.Ng_x[j], rh.hit.Ng_y[j], rh.hit.Ng_z[j]);
+    h.texture = g < texture_of.size() ? texture_of[g] : Texture::kNoise;
+  });
 }
 
 bool World::inside_mesh(std::size_t mesh_index, const Eigen::Vector3d& point) const {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <variant>
 
 #include "harmex/core/error.hpp"
 #include "sim/format.hpp"
@@ -49,6 +50,12 @@ const char* solid_kind(const Solid& solid) {
     default:
       return "mesh";
   }
+}
+
+const char* to_string(Texture t) { return t == Texture::kNone ? "none" : "noise"; }
+
+Texture solid_texture(const Solid& solid) {
+  return std::visit([](const auto& s) { return s.texture; }, solid);
 }
 
 void WorldSpec::validate() const {

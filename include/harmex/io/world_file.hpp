@@ -8,8 +8,13 @@
 //     - box: {min: [0, 0, 0], max: [10.2, 10.2, 0.2]}
 //     - octomap: {file: geb079.bt}         # occupied leaves become solid cubes
 //     - mesh: {file: chair.obj, scale: 1.0, translation: [1, 2, 0]}   # OBJ or PLY
+//     - box: {min: [4, 0, 0], max: [4.2, 3, 2], texture: none}   # a blank wall
+//                                          # texture: noise (default) or none, any solid
 //   start: {position: [1.1, 1.1, 1.1], yaw_deg: 0, pitch_deg: 0}      # angles optional
-//   camera: {width: 128, height: 96, hfov_deg: 65, max_range_m: 5.0, depth_noise: 0.0}
+//   camera: {width: 128, height: 96, hfov_deg: 65, max_range_m: 5.0, depth_noise: 0.0,
+//            baseline_m: 0.12, stereo_width: 512, stereo_height: 384, image_noise_grey: 0}
+//                                          # all optional; the stereo ones are the
+//                                          # Bumblebee2's (sim::StereoCamera)
 //   scan_spacing_m: 0.5                    # optional
 //   mode: 3d                               # optional: 2d or 3d
 //

@@ -16,8 +16,18 @@ struct CameraParams {
   double max_range_m = 5.0;  ///< the sensor's useful range (used when integrating)
   double depth_noise = 0.0;  ///< stereo-like noise: sigma_z = depth_noise * z^2 (1/m)
 
+  // --- The stereo camera (sim::StereoCamera; paper section VII-A: a Bumblebee2, 65 degrees,
+  // 512x384, 12 cm baseline). Same hfov_deg; its depth is brought to width x height for
+  // integration by the stereo depth source.
+  double baseline_m = 0.12;     ///< right camera this far along the left camera's +x
+  int stereo_width = 512;       ///< stereo image width, pixels
+  int stereo_height = 384;      ///< stereo image height, pixels
+  double image_noise_grey = 0;  ///< Gaussian image noise, sigma in grey levels (of 255)
+
   /// Square pixels, principal point at the image centre.
   PinholeIntrinsics intrinsics() const;
+  /// The same for the stereo images (stereo_width x stereo_height).
+  PinholeIntrinsics stereo_intrinsics() const;
 
   /// Throws InvalidArgument naming the field as a world-file key ("camera.hfov_deg: ...").
   void validate() const;

@@ -46,6 +46,13 @@ struct WorldStats {
   std::size_t primitives = 0;  ///< quads + triangles in the Embree scene
 };
 
+/// The first surface along a camera ray (World::raycast_fan with hits).
+struct SurfaceHit {
+  double distance = 0.0;                             ///< along the ray; +inf for a miss
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< the face's normal, not unit, either side
+  Texture texture = Texture::kNoise;                 ///< the hit solid's
+};
+
 class World {
  public:
   /// Loads the octomap and mesh files and builds the scene. Throws IoError / ParseError
@@ -69,6 +76,9 @@ class World {
   /// miss. Thread-safe.
   void raycast_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs, std::size_t n,
                    double* distances) const;
+  /// The same with the face normal and the solid's texture of every hit (for shading).
+  void raycast_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs, std::size_t n,
+                   SurfaceHit* hits) const;
 
   /// True if the point lies in a box (closed), an occupied octomap cube, or inside a
   /// closed mesh (ray parity).
@@ -85,6 +95,9 @@ class World {
 
  private:
   struct Embree;
+  template <typename Store>
+  void cast_packets(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs, std::size_t n,
+                    Store&& store) const;
   bool inside_mesh(std::size_t mesh_index, const Eigen::Vector3d& point) const;
 
   WorldSpec spec_;

@@ -13,14 +13,25 @@
 
 namespace harmex::sim {
 
+/// What a solid's surface looks like to the stereo camera (sim/surface_texture.hpp).
+enum class Texture {
+  kNoise,  ///< the procedural texture fixed to the surface (default)
+  kNone,   ///< one flat grey: a blank wall, the paper's poorly textured surface
+};
+
+/// "noise" or "none" (the world-file spelling).
+const char* to_string(Texture t);
+
 /// An axis-aligned solid box (a wall, a floor, a pillar).
 struct BoxSolid {
   Eigen::AlignedBox3d box;
+  Texture texture = Texture::kNoise;
 };
 
 /// An OctoMap file (.bt or .ot) whose occupied leaves become solid cubes.
 struct OctomapSolid {
   std::string file;  ///< absolute (io::load_world resolves it against the world file)
+  Texture texture = Texture::kNoise;
 };
 
 /// A triangle mesh (OBJ or PLY), placed by world = scale * model + translation.
@@ -28,6 +39,7 @@ struct MeshSolid {
   std::string file;  ///< absolute (io::load_world resolves it against the world file)
   double scale = 1.0;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Texture texture = Texture::kNoise;
 };
 
 using Solid = std::variant<BoxSolid, OctomapSolid, MeshSolid>;
@@ -59,5 +71,7 @@ struct WorldSpec {
 
 /// "box", "octomap" or "mesh".
 const char* solid_kind(const Solid& solid);
+/// The solid's texture.
+Texture solid_texture(const Solid& solid);
 
 }  // namespace harmex::sim

@@ -1,0 +1,75 @@
+// Stereo with visual odometry as the exploration loop's DepthSource (paper section V-2,
+// issue 9): the same rendered pairs and depth as StereoDepthSource, but the pose the depth
+// is integrated at is sense::StereoVisualOdometry's estimate, tracked over frames rendered
+// at the poses the camera passes between scans (every pass_spacing_m / pass_spacing_deg),
+// initialised at the true start pose. When tracking fails (a blank view, too few matches,
+// an implausible jump) the scan says pose_valid = false and the loop does not integrate it:
+// never a silent wrong pose. The true pose only renders the images.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "harmex/explore/stereo_depth_source.hpp"
+#include "harmex/sense/visual_odometry.hpp"
+
+namespace harmex::explore {
+
+struct VoStereoParams {
+  StereoDepthParams depth;
+  /// The VO. Its defaults suit frames a few centimetres and degrees apart, which is what
+  /// pass_spacing_m and pass_spacing_deg give it.
+  sense::VoParams vo;
+  /// Frames rendered along the motion between scans, at most this far apart (metres) ...
+  double pass_spacing_m = 0.05;
+  /// ... and this much turn apart (degrees).
+  double pass_spacing_deg = 5.0;
+  /// Time between frames handed to the VO (it needs increasing timestamps only).
+  double frame_interval_s = 0.1;
+
+  /// Throws InvalidArgument naming the field.
+  void validate() const;
+};
+
+/// Counts of what the VO did, for the summary.
+struct VoSourceStats {
+  int frames = 0;         ///< pairs tracked (scans and pass-through frames)
+  int failed_frames = 0;  ///< of those, not tracked
+  int failed_scans = 0;   ///< scans returned with pose_valid = false
+  sense::VoStatus last_status = sense::VoStatus::kInitialized;
+  std::string last_message;
+};
+
+class VoStereoSource : public DepthSource {
+ public:
+  /// As StereoDepthSource; the camera must outlive the source.
+  VoStereoSource(sim::StereoCamera& camera, int depth_width, int depth_height, double max_range_m,
+                 const VoStereoParams& params = {});
+
+  PinholeIntrinsics intrinsics() const override { return depth_.intrinsics(); }
+  double max_range_m() const override { return depth_.max_range_m(); }
+  /// Renders at the true pose, tracks the frame, returns the depth at the VO's estimate
+  /// (pose_valid = false if the frame was not tracked).
+  Scan capture(const Eigen::Isometry3d& T_world_camera) override;
+  /// Renders at the true pose and tracks the frame (no depth).
+  void pass_through(const Eigen::Isometry3d& T_world_camera) override;
+  double pass_spacing_m() const override { return params_.pass_spacing_m; }
+  double pass_spacing_deg() const override { return params_.pass_spacing_deg; }
+
+  const VoSourceStats& stats() const { return stats_; }
+  const sense::StereoVisualOdometry& odometry() const { return vo_; }
+
+ private:
+  /// Tracks one pair; the first frame starts the VO at the true pose.
+  sense::VoFrameResult track(const sim::GreyImage& left, const sim::GreyImage& right,
+                             const Eigen::Isometry3d& T_world_camera_true);
+
+  StereoDepthSource depth_;
+  VoStereoParams params_;
+  sense::StereoVisualOdometry vo_;
+  bool started_ = false;
+  double time_s_ = 0.0;
+  sim::GreyImage left_, right_;
+  VoSourceStats stats_;
+};
+
+}  // namespace harmex::explore

@@ -1,0 +1,86 @@
+#include "harmex/explore/vo_stereo_source.hpp"
+
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <sstream>
+#include <string>
+
+#include "harmex/core/error.hpp"
+
+namespace harmex::explore {
+
+namespace {
+
+cv::Mat as_mat(const sim::GreyImage& image) {
+  return cv::Mat(image.height, image.width, CV_8UC1,
+                 const_cast<std::uint8_t*>(image.pixels.data()));
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void VoStereoParams::validate() const {
+  depth.validate();
+  vo.validate();
+  if (!(std::isfinite(pass_spacing_m) && pass_spacing_m > 0.0)) {
+    throw InvalidArgument("vo.pass_spacing_m: expected a positive number, got " +
+                          num(pass_spacing_m));
+  }
+  if (!(std::isfinite(pass_spacing_deg) && pass_spacing_deg > 0.0)) {
+    throw InvalidArgument("vo.pass_spacing_deg: expected a positive number, got " +
+                          num(pass_spacing_deg));
+  }
+  if (!(std::isfinite(frame_interval_s) && frame_interval_s > 0.0)) {
+    throw InvalidArgument("vo.frame_interval_s: expected a positive number, got " +
+                          num(frame_interval_s));
+  }
+}
+
+VoStereoSource::VoStereoSource(sim::StereoCamera& camera, int depth_width, int depth_height,
+                               double max_range_m, const VoStereoParams& params)
+    : depth_(camera, depth_width, depth_height, max_range_m, params.depth),
+      params_(params),
+      vo_((params.validate(), depth_.rig()), params.vo) {}
+
+sense::VoFrameResult VoStereoSource::track(const sim::GreyImage& left, const sim::GreyImage& right,
+                                           const Eigen::Isometry3d& T_world_camera_true) {
+  if (!started_) {
+    // The estimate's world is the true world: the VO starts at the true start pose.
+    vo_.set_initial_pose(T_world_camera_true);
+    started_ = true;
+  }
+  time_s_ += params_.frame_interval_s;
+  sense::VoFrameResult r = vo_.track(as_mat(left), as_mat(right), time_s_);
+  ++stats_.frames;
+  if (!sense::is_tracked(r.status)) ++stats_.failed_frames;
+  stats_.last_status = r.status;
+  stats_.last_message = r.message;
+  return r;
+}
+
+void VoStereoSource::pass_through(const Eigen::Isometry3d& T_world_camera) {
+  depth_.camera().render_images(T_world_camera, left_, right_);
+  track(left_, right_, T_world_camera);
+}
+
+Scan VoStereoSource::capture(const Eigen::Isometry3d& T_world_camera) {
+  depth_.camera().render_images(T_world_camera, left_, right_);
+  const sense::VoFrameResult r = track(left_, right_, T_world_camera);
+  Scan scan;
+  scan.pose_valid = sense::is_tracked(r.status);
+  scan.T_world_camera = r.T_world_camera;
+  if (scan.pose_valid) {
+    scan.depth = depth_.measure(left_, right_);
+  } else {
+    ++stats_.failed_scans;
+    scan.depth = DepthImage(depth_.intrinsics().width, depth_.intrinsics().height);
+  }
+  return scan;
+}
+
+}  // namespace harmex::explore
