@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
+
+// Setup work is counted as the solve's is, by entries touched: a pass over a level's stencil
+// (every off-diagonal entry and the row) counts Csr::entries(), a pass over per-unknown data
+// counts one per unknown and array, the dense LU n^3 / 3 multiply-adds; solve_dirichlet
+// divides the sum by the finest level's entries(), so one unit is one fine sweep. Per level
+// that is two passes over the stencil (finding the pieces; coarse rows and prolongation in
+// one) and about six over the unknowns.
 
 namespace harmex::field::detail {
 
@@ -26,27 +31,6 @@ void group_members(const std::vector<int>& group, int ngroups, std::vector<int>&
   for (std::size_t i = 0; i < group.size(); ++i) members[fill[group[i]]++] = static_cast<int>(i);
 }
 
-// Greedy colouring in index order: no two linked rows share a colour.
-std::vector<std::vector<int>> greedy_colours(const Csr& a) {
-  std::vector<int> colour(a.n, -1);
-  int ncolours = 0;
-  std::vector<int> stamp;  // stamp[c] == i: colour c is taken by a neighbour of row i
-  for (int i = 0; i < a.n; ++i) {
-    if (static_cast<int>(stamp.size()) < ncolours + 1) stamp.resize(ncolours + 1, -1);
-    for (int k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
-      const int c = colour[a.col[k]];
-      if (c >= 0) stamp[c] = i;
-    }
-    int c = 0;
-    while (c < ncolours && stamp[c] == i) ++c;
-    colour[i] = c;
-    ncolours = std::max(ncolours, c + 1);
-  }
-  std::vector<std::vector<int>> out(ncolours);
-  for (int i = 0; i < a.n; ++i) out[colour[i]].push_back(i);
-  return out;
-}
-
 }  // namespace
 
 Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, double& setup_entries)
@@ -55,21 +39,28 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, do
   levels_.emplace_back();
   Level& top = levels_.back();
   top.a = &op.a;
-  top.colours = {op.red, op.black};
+  top.red = &op.red;
+  top.black = &op.black;
+  top.coord = &op.coord;
   const int n = op.a.n;
-  top.centroid.resize(n);
-  for (int i = 0; i < n; ++i) top.centroid[i] = op.coord[i].cast<double>();
-  top.cells.assign(n, 1.0);
-  top.half_r.assign(n, Eigen::Vector3d::Zero());  // a cell is a point: links join centres
-  top.lo = op.coord;
-  top.hi = op.coord;
-  top.contacts.reserve(op.dirichlet.size());
-  for (const DirichletLink& l : op.dirichlet) {
-    // The fine link runs from the cell centre to the Dirichlet cell's centre, one cell away.
-    top.contacts.push_back({l.row, 2 * l.axis + (l.side > 0 ? 1 : 0), l.w,
-                            op.coord[l.row][l.axis] + static_cast<double>(l.side)});
+  for (int i = 0; i < n; ++i) top.dims = top.dims.cwiseMax(op.coord[i] + Eigen::Vector3i::Ones());
+  // Contacts: per unknown, the Dirichlet links' axis, side and weight.
+  top.contact_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (const DirichletLink& l : op.dirichlet) ++top.contact_ptr[l.row + 1];
+  for (int i = 0; i < n; ++i) top.contact_ptr[i + 1] += top.contact_ptr[i];
+  const std::size_t nd = op.dirichlet.size();
+  top.contact_slot.resize(nd);
+  top.contact_g.resize(nd);
+  {
+    std::vector<int> fill(top.contact_ptr.begin(), top.contact_ptr.end() - 1);
+    for (const DirichletLink& l : op.dirichlet) {
+      const int k = fill[l.row]++;
+      top.contact_slot[k] = 2 * l.axis + (l.side > 0 ? 1 : 0);
+      top.contact_g[k] = l.w;
+    }
   }
-  setup_entries += 6.0 * n;  // copying the colour lists and the geometry
+  // The coordinates' bounds, the contacts.
+  setup_entries += 2.0 * n + 5.0 * static_cast<double>(nd);
 
   while (static_cast<int>(levels_.size()) < params.max_levels &&
          levels_.back().a->n > params.coarsest_max_cells) {
@@ -81,10 +72,17 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, do
       f.agg.clear();
       f.members.clear();
       f.member_ptr.clear();
+      f.p_ptr.clear();
+      f.p_col.clear();
+      f.p_w.clear();
       break;
     }
     levels_.push_back(std::move(coarse));
-    levels_.back().a = &levels_.back().own;
+    Level& l = levels_.back();
+    l.a = &l.own;
+    l.red = &l.own_red;
+    l.black = &l.own_black;
+    l.coord = &l.own_coord;
   }
   for (std::size_t l = 1; l < levels_.size(); ++l) {
     levels_[l].x.resize(levels_[l].a->n);
@@ -92,7 +90,7 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, do
   }
   for (auto& l : levels_) l.r.resize(l.a->n);
 
-  // The coarsest level: a sparse LU when small enough, else many sweeps.
+  // The coarsest level: a dense or sparse LU when small enough, else many sweeps.
   const Csr& c = *levels_.back().a;
   if (c.n > 0 && c.n <= kMaxDenseUnknowns) {
     Eigen::MatrixXd m = Eigen::MatrixXd::Zero(c.n, c.n);
@@ -102,7 +100,7 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, do
     }
     dense_lu_ = std::make_unique<Eigen::PartialPivLU<Eigen::MatrixXd>>(m);
     lu_entries_ = static_cast<double>(c.n) * c.n;
-    setup_entries += lu_entries_ * c.n / 3.0;
+    setup_entries += lu_entries_ * (1.0 + c.n / 3.0);
   } else if (c.n <= kMaxDirectUnknowns && c.n > 0) {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(static_cast<std::size_t>(c.entries()));
@@ -127,175 +125,94 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, do
 
 Multigrid::~Multigrid() = default;
 
-void Multigrid::pair_up(Level& fine, Level& coarse, int max_extent, int& nc,
-                        double& setup_entries) const {
-  const Csr& a = *fine.a;
-  const int n = a.n;
-  std::vector<int> group(n);
-  std::iota(group.begin(), group.end(), 0);
-  int ngroups = n;
-  // Per group: size, centroid and half-resistances; per unknown: its offset from the group's
-  // centre. Merging two groups along an axis puts them in series along it (the new centre
-  // halves the face-to-face resistance) and in parallel across it.
-  std::vector<double> cells = fine.cells;
-  std::vector<Eigen::Vector3d> centroid = fine.centroid;
-  std::vector<Eigen::Vector3d> half_r = fine.half_r;
-  std::vector<Eigen::Vector3i> lo_c = fine.lo, hi_c = fine.hi;
-  fine.rho.assign(n, Eigen::Vector3d::Zero());
-  std::vector<int> ptr, members, partner, renumber;
-  std::vector<double> link;
-  std::vector<int> marker, cand;
-  std::vector<double> strength;
-  // Strong links only (AMG's strength of connection): a link much weaker than the strongest
-  // at either end joins regions of very different conductance (a pocket and the channel
-  // into it); a piece straddling that junction could not hold the pocket's near-constant
-  // error, whose correction then stalls.
-  constexpr double theta = 0.4;
-  std::vector<double> strongest(n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    for (int k = a.ptr[i]; k < a.ptr[i + 1]; ++k) strongest[i] = std::max(strongest[i], a.w[k]);
+void Multigrid::prolongation(int level, std::vector<int>& ptr, std::vector<int>& col,
+                             std::vector<double>& w) const {
+  // Stored in member order; handed out in unknown order.
+  const Level& l = levels_[level];
+  const int n = l.a->n;
+  ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+  if (l.p_ptr.empty()) return;
+  for (int m = 0; m < n; ++m) ptr[l.members[m] + 1] = l.p_ptr[m + 1] - l.p_ptr[m];
+  for (int i = 0; i < n; ++i) ptr[i + 1] += ptr[i];
+  col.resize(l.p_col.size());
+  w.resize(l.p_w.size());
+  for (int m = 0; m < n; ++m) {
+    const int i = l.members[m];
+    std::copy(l.p_col.begin() + l.p_ptr[m], l.p_col.begin() + l.p_ptr[m + 1], col.begin() + ptr[i]);
+    std::copy(l.p_w.begin() + l.p_ptr[m], l.p_w.begin() + l.p_ptr[m + 1], w.begin() + ptr[i]);
   }
-  for (int axis = 0; axis < 3; ++axis) {
-    group_members(group, ngroups, ptr, members);
-    partner.assign(ngroups, -1);
-    link.assign(ngroups, 0.0);
-    marker.assign(ngroups, -1);
-    bool any = false;
-    for (int g = 0; g < ngroups; ++g) {
-      if (partner[g] >= 0) continue;
-      // Unpaired groups this one links to along the axis, with the summed link strength.
-      cand.clear();
-      strength.clear();
-      for (int m = ptr[g]; m < ptr[g + 1]; ++m) {
-        const int i = members[m];
-        for (int k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
-          if (a.axis[k] != axis) continue;
-          const int h = group[a.col[k]];
-          if (h == g || partner[h] >= 0) continue;
-          if (a.w[k] < theta * std::max(strongest[i], strongest[a.col[k]])) continue;
-          if (marker[h] < 0) {
-            marker[h] = static_cast<int>(cand.size());
-            cand.push_back(h);
-            strength.push_back(0.0);
-          }
-          strength[marker[h]] += a.w[k];
-        }
-      }
-      int best = -1;
-      double best_s = 0.0;
-      for (std::size_t q = 0; q < cand.size(); ++q) {
-        marker[cand[q]] = -1;
-        // Pieces stay compact (within a 2^(l+1) box): a long, snaking piece would hold error
-        // that varies inside it, which neither a constant coarse value nor a few sweeps
-        // remove.
-        const int h = cand[q];
-        const Eigen::Vector3i span = hi_c[g].cwiseMax(hi_c[h]) - lo_c[g].cwiseMin(lo_c[h]);
-        if (span.maxCoeff() >= max_extent) continue;
-        if (strength[q] > best_s || (strength[q] == best_s && cand[q] < best)) {
-          best_s = strength[q];
-          best = cand[q];
-        }
-      }
-      if (best >= 0) {
-        partner[g] = best;
-        partner[best] = g;
-        link[g] = link[best] = best_s;
-        any = true;
-      }
-    }
-    setup_entries += a.entries();
-    if (!any) continue;
-    // Offsets and half-resistances of the merged groups.
-    std::vector<Eigen::Vector3d> scale(ngroups, Eigen::Vector3d::Ones());
-    std::vector<double> shift(ngroups, 0.0);
-    renumber.assign(ngroups, -1);
-    int next = 0;
-    std::vector<double> ncells;
-    std::vector<Eigen::Vector3d> ncentroid, nhalf;
-    std::vector<Eigen::Vector3i> nlo, nhi;
-    ncells.reserve(ngroups);
-    ncentroid.reserve(ngroups);
-    nhalf.reserve(ngroups);
-    nlo.reserve(ngroups);
-    nhi.reserve(ngroups);
-    for (int g = 0; g < ngroups; ++g) {
-      if (renumber[g] >= 0) continue;
-      renumber[g] = next++;
-      const int h = partner[g];
-      if (h < 0) {
-        ncells.push_back(cells[g]);
-        ncentroid.push_back(centroid[g]);
-        nhalf.push_back(half_r[g]);
-        nlo.push_back(lo_c[g]);
-        nhi.push_back(hi_c[g]);
-        continue;
-      }
-      renumber[h] = renumber[g];
-      const bool g_low = centroid[g][axis] <= centroid[h][axis];
-      const int lo = g_low ? g : h;
-      const int hi = g_low ? h : g;
-      const double series = half_r[lo][axis] + 1.0 / link[g] + half_r[hi][axis];
-      Eigen::Vector3d r;
-      for (int q = 0; q < 3; ++q) {
-        if (q == axis) {
-          r[q] = 0.5 * series;
-        } else {
-          const double r1 = half_r[g][q];
-          const double r2 = half_r[h][q];
-          r[q] = (r1 > 0.0 && r2 > 0.0) ? r1 * r2 / (r1 + r2) : 0.0;
-        }
-      }
-      // The new centre sits half the series resistance from the low group's boundary.
-      shift[lo] = -(0.5 * series - half_r[lo][axis]);
-      shift[hi] = 0.5 * series - half_r[hi][axis];
-      for (int q = 0; q < 3; ++q) {
-        if (q == axis) continue;
-        scale[g][q] = half_r[g][q] > 0.0 ? r[q] / half_r[g][q] : 0.0;
-        scale[h][q] = half_r[h][q] > 0.0 ? r[q] / half_r[h][q] : 0.0;
-      }
-      const double c = cells[g] + cells[h];
-      ncells.push_back(c);
-      ncentroid.push_back((cells[g] * centroid[g] + cells[h] * centroid[h]) / c);
-      nhalf.push_back(r);
-      nlo.push_back(lo_c[g].cwiseMin(lo_c[h]));
-      nhi.push_back(hi_c[g].cwiseMax(hi_c[h]));
-    }
-    for (int i = 0; i < n; ++i) {
-      const int g = group[i];
-      if (partner[g] >= 0) {
-        Eigen::Vector3d& rh = fine.rho[i];
-        for (int q = 0; q < 3; ++q) rh[q] = q == axis ? rh[q] + shift[g] : rh[q] * scale[g][q];
-      }
-      group[i] = renumber[g];
-    }
-    ngroups = next;
-    cells = std::move(ncells);
-    centroid = std::move(ncentroid);
-    half_r = std::move(nhalf);
-    lo_c = std::move(nlo);
-    hi_c = std::move(nhi);
-  }
-  fine.agg = std::move(group);
-  nc = ngroups;
-  coarse.cells = std::move(cells);
-  coarse.centroid = std::move(centroid);
-  coarse.half_r = std::move(half_r);
-  coarse.lo = std::move(lo_c);
-  coarse.hi = std::move(hi_c);
-  setup_entries += 10.0 * n;
 }
 
 void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const {
   const Csr& a = *fine.a;
   const int n = a.n;
 
-  // 1. Pieces, with their geometry.
+  // 1. Pieces: the connected parts of each 2x2x2 block (coordinate / 2), found depth first
+  //    over the links that stay inside the block.
+  const Eigen::Vector3i bd = (fine.dims + Eigen::Vector3i::Ones()) / 2;
+  const std::vector<Eigen::Vector3i>& coord = *fine.coord;
+  const auto key = [&](int i) {
+    const Eigen::Vector3i& c = coord[i];
+    return (c.x() >> 1) + bd.x() * ((c.y() >> 1) + bd.y() * (c.z() >> 1));
+  };
+  std::vector<int>& agg = fine.agg;
+  agg.assign(n, -1);
   int nc = 0;
-  pair_up(fine, coarse, 2 << (static_cast<int>(&fine - levels_.data())), nc, setup_entries);
-  group_members(fine.agg, nc, fine.member_ptr, fine.members);
+  std::vector<int> stack;
+  stack.reserve(64);
+  for (int s = 0; s < n; ++s) {
+    if (agg[s] >= 0) continue;
+    agg[s] = nc;
+    stack.push_back(s);
+    const int block = key(s);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      for (int k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+        const int j = a.col[k];
+        if (agg[j] < 0 && key(j) == block) {
+          agg[j] = nc;
+          stack.push_back(j);
+        }
+      }
+    }
+    ++nc;
+  }
+  setup_entries += a.entries() + 2.0 * n;
+  if (nc > 0.9 * n) {
+    coarse.own.n = nc;  // the caller stops coarsening
+    return;
+  }
+  group_members(agg, nc, fine.member_ptr, fine.members);
 
-  // 3. Coarse links: per neighbour piece and axis, the fine links in parallel in series with
-  //    the two pieces' half-resistances; parallel paths along different axes add.
+  // 2. Geometry of the pieces: coordinates, cells, centroids (finest-cell units).
+  coarse.dims = bd;
+  coarse.own_coord.resize(nc);
+  coarse.cells.assign(nc, 0.0);
+  coarse.centroid.assign(nc, Eigen::Vector3d::Zero());
+  coarse.lo.assign(nc, Eigen::Vector3i::Constant(std::numeric_limits<int>::max()));
+  coarse.hi.assign(nc, Eigen::Vector3i::Constant(std::numeric_limits<int>::min()));
+  for (int i = 0; i < n; ++i) {
+    const int J = agg[i];
+    const double w = fine.cells_of(i);
+    coarse.cells[J] += w;
+    coarse.centroid[J] += w * fine.centroid_of(i);
+    coarse.lo[J] = coarse.lo[J].cwiseMin(fine.lo_of(i));
+    coarse.hi[J] = coarse.hi[J].cwiseMax(fine.hi_of(i));
+  }
+  coarse.own_red.reserve(nc / 2 + 1);
+  coarse.own_black.reserve(nc / 2 + 1);
+  for (int J = 0; J < nc; ++J) {
+    coarse.centroid[J] /= coarse.cells[J];
+    const Eigen::Vector3i c = coord[fine.members[fine.member_ptr[J]]];
+    const Eigen::Vector3i q(c.x() >> 1, c.y() >> 1, c.z() >> 1);
+    coarse.own_coord[J] = q;
+    ((q.x() + q.y() + q.z()) % 2 == 0 ? coarse.own_red : coarse.own_black).push_back(J);
+  }
+  setup_entries += 6.0 * n + 3.0 * nc;
+
+  // 3. Coarse rows, their Dirichlet contacts and the prolongation rows of their members, in
+  //    one pass over the members' links.
   Csr& c = coarse.own;
   c.n = nc;
   c.ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
@@ -304,167 +221,171 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
   c.col.reserve(static_cast<std::size_t>(nc) * 7);
   c.w.reserve(c.col.capacity());
   c.axis.reserve(c.col.capacity());
+  coarse.contact_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  fine.p_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+  fine.p_col.clear();
+  fine.p_w.clear();
+  fine.p_col.reserve(static_cast<std::size_t>(n) * 4);
+  fine.p_w.reserve(static_cast<std::size_t>(n) * 4);
   std::vector<int> marker(nc, -1);
-  struct Acc {
-    double s[3];
-    double ci[3];
-    double cj[3];
+  const bool linear = params_.linear_interpolation;
+  // Per coarse entry: the summed link weight and the weighted positions of the linked
+  // unknowns on either side; per contact slot: the summed conductance and position.
+  std::vector<double> end_j, end_k;
+  end_j.reserve(c.col.capacity());
+  end_k.reserve(c.col.capacity());
+  double slot_g[6], slot_moment[6], slot_coarse_g[6];
+  struct Candidate {
+    int piece;
+    int axis;
+    double w;
   };
-
-  std::vector<Acc> acc;
+  std::vector<Candidate> cand;
+  std::vector<double> row_w;  // the prolongation row under construction, by coarse column
+  std::vector<int> row_col;
   for (int J = 0; J < nc; ++J) {
     const int row_start = static_cast<int>(c.col.size());
-    acc.clear();
+    const Eigen::Vector3d& cj = coarse.centroid[J];
+    std::fill(slot_g, slot_g + 6, 0.0);
+    std::fill(slot_moment, slot_moment + 6, 0.0);
     for (int m = fine.member_ptr[J]; m < fine.member_ptr[J + 1]; ++m) {
       const int i = fine.members[m];
+      const Eigen::Vector3d ci = fine.centroid_of(i);
       for (int k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
         const int j = a.col[k];
-        const int K = fine.agg[j];
+        const int K = agg[j];
         if (K == J) continue;  // inside the piece: no flux between coarse unknowns
+        const int ax = a.axis[k];
         if (marker[K] < row_start) {
           marker[K] = static_cast<int>(c.col.size());
           c.col.push_back(K);
           c.w.push_back(0.0);
-          c.axis.push_back(0);
-          acc.push_back({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}});
+          c.axis.push_back(static_cast<std::uint8_t>(ax));
+          end_j.push_back(0.0);
+          end_k.push_back(0.0);
         }
-        Acc& e = acc[marker[K] - row_start];
-        const int ax = a.axis[k];
-        const double w = a.w[k];
-        e.s[ax] += w;
-        e.ci[ax] += w * std::abs(fine.rho[i][ax]);
-        e.cj[ax] += w * std::abs(fine.rho[j][ax]);
+        // Linked pieces lie in face-adjacent blocks, so all their links share one axis.
+        assert(c.axis[marker[K]] == ax);
+        const int q = marker[K];
+        c.w[q] += a.w[k];
+        end_j[q] += a.w[k] * ci[ax];
+        end_k[q] += a.w[k] * fine.centroid_of(j)[ax];
+      }
+      for (int q = fine.contact_ptr[i]; q < fine.contact_ptr[i + 1]; ++q) {
+        const int sl = fine.contact_slot[q];
+        slot_g[sl] += fine.contact_g[q];
+        slot_moment[sl] += fine.contact_g[q] * ci[sl / 2];
       }
     }
+    // The links in parallel, in series with the pieces from their centroids to the linked
+    // unknowns (length over cross-section).
     double d = 0.0;
-    for (std::size_t q = 0; q < acc.size(); ++q) {
-      const Acc& e = acc[q];
-      double g = 0.0;
-      double g_max = -1.0;
-      for (int ax = 0; ax < 3; ++ax) {
-        if (e.s[ax] <= 0.0) continue;
-        // From J's centre to the linked unknowns, the links, then on to K's centre.
-        const double rj = e.ci[ax] / e.s[ax];
-        const double rk = e.cj[ax] / e.s[ax];
-        const double ga = 1.0 / (rj + 1.0 / e.s[ax] + rk);
-        g += ga;
-        if (ga > g_max) {
-          g_max = ga;
-          c.axis[row_start + q] = static_cast<std::uint8_t>(ax);
-        }
-      }
-      c.w[row_start + q] = g;
-      d += g;
+    for (int q = row_start; q < static_cast<int>(c.col.size()); ++q) {
+      const int ax = c.axis[q];
+      const int K = c.col[q];
+      const double s = c.w[q];
+      const double rj = std::abs(end_j[q] / s - cj[ax]) / coarse.section(J, ax);
+      const double rk = std::abs(end_k[q] / s - coarse.centroid[K][ax]) / coarse.section(K, ax);
+      c.w[q] = 1.0 / (rj + 1.0 / s + rk);
+      d += c.w[q];
     }
+    for (int sl = 0; sl < 6; ++sl) {
+      slot_coarse_g[sl] = 0.0;
+      if (slot_g[sl] <= 0.0) continue;
+      const double rj =
+          std::abs(slot_moment[sl] / slot_g[sl] - cj[sl / 2]) / coarse.section(J, sl / 2);
+      slot_coarse_g[sl] = 1.0 / (rj + 1.0 / slot_g[sl]);
+      coarse.contact_slot.push_back(sl);
+      coarse.contact_g.push_back(slot_coarse_g[sl]);
+      d += slot_coarse_g[sl];
+    }
+    coarse.contact_ptr[J + 1] = static_cast<int>(coarse.contact_slot.size());
+    end_j.resize(c.col.size());
+    end_k.resize(c.col.size());
     c.diag[J] = d;
+    c.inv_diag[J] = d > 0.0 ? 1.0 / d : 0.0;
     c.ptr[J + 1] = static_cast<int>(c.col.size());
-  }
 
-  // 4. Dirichlet contacts, per (axis, side): the fine contacts in parallel, in series with
-  //    the piece from its centroid to the contacting unknowns.
-  {
-    std::vector<Contact> merged;
-    merged.reserve(fine.contacts.size());
-    std::vector<int> first(static_cast<std::size_t>(n) + 1, 0);  // contacts are by node
-    for (const auto& ct : fine.contacts) ++first[ct.node + 1];
-    for (int i = 0; i < n; ++i) first[i + 1] += first[i];
-    double sw[6], sc[6], sp[6];
-    for (int J = 0; J < nc; ++J) {
-      std::fill(sw, sw + 6, 0.0);
-      std::fill(sc, sc + 6, 0.0);
-      std::fill(sp, sp + 6, 0.0);
-      for (int m = fine.member_ptr[J]; m < fine.member_ptr[J + 1]; ++m) {
-        const int i = fine.members[m];
-        for (int k = first[i]; k < first[i + 1]; ++k) {
-          const Contact& ct = fine.contacts[k];
-          sw[ct.slot] += ct.w;
-          sc[ct.slot] += ct.w * std::abs(fine.rho[i][ct.slot / 2]);
-          sp[ct.slot] += ct.w * ct.pos;
+    // Prolongation rows of J's members: own piece first, then the pieces on the side of J's
+    // centroid the member lies on, per axis, sharing the offset's fraction by link weight.
+    for (int m = fine.member_ptr[J]; m < fine.member_ptr[J + 1]; ++m) {
+      const int i = fine.members[m];
+      row_col.assign(1, J);
+      row_w.assign(1, 1.0);
+      if (linear) {
+        const Eigen::Vector3d ci = fine.centroid_of(i);
+        const Eigen::Vector3d off = ci - cj;
+        double total[3] = {0.0, 0.0, 0.0};
+        cand.clear();
+        for (int k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+          const int ax = a.axis[k];
+          const int j = a.col[k];
+          if (std::abs(off[ax]) < 1e-9 || agg[j] == J) continue;
+          if ((fine.centroid_of(j)[ax] - ci[ax]) * off[ax] <= 0.0) continue;
+          total[ax] += a.w[k];
+          cand.push_back({agg[j], ax, a.w[k]});
         }
+        for (int q = fine.contact_ptr[i]; q < fine.contact_ptr[i + 1]; ++q) {
+          const int sl = fine.contact_slot[q];
+          const int ax = sl / 2;
+          if (std::abs(off[ax]) < 1e-9 || ((sl & 1) != 0) != (off[ax] > 0.0)) continue;
+          total[ax] += fine.contact_g[q];
+          cand.push_back({-1 - sl, ax, fine.contact_g[q]});
+        }
+        double shares = 0.0;
+        for (const Candidate& e : cand) {
+          const int ax = e.axis;
+          // The share of the J-K (or J-contact) resistance between J's centroid and i.
+          const double r_off = std::abs(off[ax]) / coarse.section(J, ax);
+          double t;
+          if (e.piece >= 0) {
+            double g = 0.0;
+            for (int q = c.ptr[J]; q < c.ptr[J + 1]; ++q) {
+              if (c.col[q] == e.piece) g = c.w[q];
+            }
+            t = std::min(r_off * g, 0.5);
+          } else {
+            t = std::min(r_off * slot_coarse_g[-1 - e.piece], 1.0);
+          }
+          t *= e.w / total[ax];
+          shares += t;
+          if (e.piece < 0) {
+            row_w.push_back(t);  // toward 0: only the own weight drops
+            row_col.push_back(-1);
+            continue;
+          }
+          const auto at = std::find(row_col.begin(), row_col.end(), e.piece);
+          if (at == row_col.end()) {
+            row_col.push_back(e.piece);
+            row_w.push_back(t);
+          } else {
+            row_w[at - row_col.begin()] += t;
+          }
+        }
+        // Keep the own weight at least 1/4 (its value between full blocks): on irregular
+        // pieces the per-axis shares could otherwise add up past 1.
+        const double scale = shares > 0.75 ? 0.75 / shares : 1.0;
+        row_w[0] = 1.0 - scale * shares;
+        for (std::size_t q = 1; q < row_w.size(); ++q) row_w[q] *= scale;
       }
-      for (int sl = 0; sl < 6; ++sl) {
-        if (sw[sl] <= 0.0) continue;
-        const double g = 1.0 / (sc[sl] / sw[sl] + 1.0 / sw[sl]);
-        merged.push_back({J, sl, g, sp[sl] / sw[sl]});
-        c.diag[J] += g;
+      for (std::size_t q = 0; q < row_col.size(); ++q) {
+        if (row_col[q] < 0) continue;
+        fine.p_col.push_back(row_col[q]);
+        fine.p_w.push_back(row_w[q]);
       }
+      fine.p_ptr[m + 1] = static_cast<int>(fine.p_col.size());
     }
-    coarse.contacts = std::move(merged);
   }
-  for (int J = 0; J < nc; ++J) c.inv_diag[J] = c.diag[J] > 0.0 ? 1.0 / c.diag[J] : 0.0;
-  coarse.colours = greedy_colours(c);
-
-  // 5. Interpolation partners: per axis, on the side of the piece's centroid where the
-  //    unknown lies, the piece its strongest link on that side reaches, weighted by the
-  //    share of the J-K resistance between J's centroid and the unknown. With no piece
-  //    there but a Dirichlet contact, the same share of the way to the Dirichlet cells,
-  //    where the error is 0 (so the correction falls off linearly toward a frontier).
-  std::vector<int> cfirst(static_cast<std::size_t>(nc) + 1, 0);  // coarse contacts by node
-  for (const auto& ct : coarse.contacts) ++cfirst[ct.node + 1];
-  for (int J = 0; J < nc; ++J) cfirst[J + 1] += cfirst[J];
-  std::vector<int> ffirst(static_cast<std::size_t>(n) + 1, 0);
-  for (const auto& ct : fine.contacts) ++ffirst[ct.node + 1];
-  for (int i = 0; i < n; ++i) ffirst[i + 1] += ffirst[i];
-  fine.p_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
-  fine.p_col.clear();
-  fine.p_w.clear();
-  fine.p_col.reserve(static_cast<std::size_t>(n) * 3);
-  fine.p_w.reserve(static_cast<std::size_t>(n) * 3);
-  const bool linear = params_.linear_interpolation;
-  for (int i = 0; i < n; ++i) {
-    const int J = fine.agg[i];
-    // Row i of P: own piece first (1 minus the partners' weights), then the partners.
-    const std::size_t own = fine.p_col.size();
-    fine.p_col.push_back(J);
-    fine.p_w.push_back(1.0);
-    for (int ax = 0; linear && ax < 3; ++ax) {
-      const double offset = fine.rho[i][ax];  // a resistance: the linear weight is offset * G
-      if (std::abs(offset) < 1e-12) continue;
-      double best = 0.0;
-      int K = -1;
-      for (int k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
-        if (a.axis[k] != ax || a.w[k] <= best) continue;
-        const int j = a.col[k];
-        if (fine.agg[j] == J || (fine.centroid[j][ax] - fine.centroid[i][ax]) * offset <= 0.0) {
-          continue;
-        }
-        best = a.w[k];
-        K = fine.agg[j];
-      }
-      double g = 0.0;
-      if (K >= 0) {
-        for (int k = c.ptr[J]; k < c.ptr[J + 1]; ++k) {
-          if (c.col[k] == K) g = c.w[k];
-        }
-      } else {
-        const int slot = 2 * ax + (offset > 0.0 ? 1 : 0);
-        bool touches = false;
-        for (int k = ffirst[i]; k < ffirst[i + 1]; ++k) touches |= fine.contacts[k].slot == slot;
-        if (!touches) continue;
-        for (int k = cfirst[J]; k < cfirst[J + 1]; ++k) {
-          if (coarse.contacts[k].slot == slot) g = coarse.contacts[k].w;
-        }
-      }
-      const double t = std::min(std::abs(offset) * g, K >= 0 ? 0.5 : 1.0);
-      if (!(t > 0.0)) continue;
-      fine.p_w[own] -= t;
-      if (K >= 0) {
-        fine.p_col.push_back(K);
-        fine.p_w.push_back(t);
-      }
-    }
-    fine.p_ptr[i + 1] = static_cast<int>(fine.p_col.size());
-  }
-  fine.prolong_entries = static_cast<double>(fine.p_col.size());
-  // Links, partners: a pass over the entries each; geometry, colours and contacts.
-  setup_entries +=
-      2.0 * a.entries() + 8.0 * n + c.entries() + 2.0 * static_cast<double>(fine.contacts.size());
+  // One pass over the stencil; contacts; the rows of P written.
+  setup_entries += a.entries() + 2.0 * static_cast<double>(fine.contact_slot.size()) +
+                   2.0 * static_cast<double>(fine.p_col.size()) + n;
 }
 
 void Multigrid::smooth(const Level& l, const Eigen::VectorXd& b, Eigen::VectorXd& x, int sweeps,
                        double& entries) const {
   for (int s = 0; s < sweeps; ++s) {
-    for (const auto& rows : l.colours) relax_rows(*l.a, rows, b, x, params_.smoother_omega, false);
+    relax_rows(*l.a, *l.red, b, x, params_.smoother_omega, false);
+    relax_rows(*l.a, *l.black, b, x, params_.smoother_omega, false);
   }
   entries += sweeps * l.a->entries();
 }
@@ -488,13 +409,15 @@ void Multigrid::prolong_add(int l, Eigen::VectorXd& x, double& entries) const {
   const int* ptr = f.p_ptr.data();
   const int* col = f.p_col.data();
   const double* w = f.p_w.data();
+  const int* members = f.members.data();
+  // Rows in member order (as built): each row adds to a distinct unknown.
 #pragma omp parallel for schedule(static) if (n >= kParallelMinRows)
-  for (int i = 0; i < n; ++i) {
+  for (int m = 0; m < n; ++m) {
     double v = 0.0;
-    for (int k = ptr[i]; k < ptr[i + 1]; ++k) v += w[k] * cx[col[k]];
-    x[i] += v;
+    for (int k = ptr[m]; k < ptr[m + 1]; ++k) v += w[k] * cx[col[k]];
+    x[members[m]] += v;
   }
-  entries += f.prolong_entries;
+  entries += static_cast<double>(f.p_col.size());
 }
 
 void Multigrid::coarsest_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x,

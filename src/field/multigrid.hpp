@@ -1,42 +1,45 @@
 // Private: geometric multigrid on the masked domain (the default solver).
 //
-// Coarsening (pieces): each level pairs its unknowns along x, then the pairs along y, then
-// along z: a greedy matching over links in lexicographic order, strongest first, so a coarse
-// unknown is a connected piece of up to 2x2x2 unknowns of the level below. Three rules keep
-// the coarse levels faithful to the domain:
-//  - pairing follows links only, so no piece spans a wall (the two sides of a 1-cell wall stay
-//    apart) and 1-cell corridors and doorways coarsen along their length;
-//  - a run of cells pairs from its own first cell, so pieces line up with the free space
-//    (a 2-cell corridor at an odd offset still coarsens 8:1 instead of turning into strands
-//    whose coarse levels are anisotropic, which point smoothers cannot handle);
-//  - a piece stays inside a 2^(l+1) box and joins only along strong links (at least 0.4 of
-//    the strongest at either end, AMG's strength of connection), so no piece straddles a
-//    pocket and the narrow channel into it, or snakes through clutter.
-// Dirichlet cells are not unknowns; they enter the coarse levels as contacts.
+// Coarsening (box pieces): level l's unknowns carry integer coordinates (the cell index on
+// the finest level, the block index below it); level l + 1 groups them by 2x2x2 block
+// (2x2 in 2D), coordinate / 2, and splits each block into the pieces that are connected by
+// level-l links inside it. So a piece never spans a wall (the two sides of a 1-cell wall stay
+// apart, a pocket behind a 1-cell gap stays its own piece), Dirichlet cells are not unknowns
+// (they enter as contacts), a 1-cell corridor coarsens 2:1 along its length and open space
+// 8:1; every level is a box-aligned grid again, so red-black ordering by block parity is a
+// valid 2-colouring on every level (pieces of one block are never linked; linked pieces sit
+// in face-adjacent blocks).
 //
-// Coarse operator, a resistor network (a finite-volume rediscretisation on the pieces): the
-// fine links between pieces J and K along an axis are in parallel (conductance S), in series
-// with the resistance from J's centre to the linked unknowns and from those of K to K's
-// centre: G_JK = 1 / (rho_J + 1/S + rho_K). The resistances follow the pairing: two halves
-// paired along an axis are in series along it and in parallel across it, so on a regular
-// grid this is the finite-volume link at twice the spacing (1/2 of the summed fine links
-// between full 2x2x2 pieces) and near a constriction it follows the constriction. Contacts
-// with Dirichlet cells are treated alike, per axis and side. The diagonal is the row's sum:
-// every level is a diagonally dominant M-matrix with zero row sums at Neumann walls and
-// positive ones next to Dirichlet cells, like the finest. (Galerkin P^T A P with constant P
-// doubles every coarse link; with linear P it costs 27-point stencils.)
+// Coarse operator: a resistor network on the pieces (a finite-volume rediscretisation),
+// built in one pass over the fine links. The fine links from piece J to piece K are in
+// parallel (summed weight S, Eq. (8)'s 1 or Eq. (9)'s mirrored 2 at the finest level), in
+// series with the pieces themselves from their centroids to the linked unknowns, each a bar
+// of length e over cross-section A (cells / extent along the axis):
+//   G_JK = 1 / (e_J / A_J + 1 / S + e_K / A_K).
+// Between full 2x2x2 pieces that is the 7-point stencil at twice the spacing (S = 4,
+// e = 1/2, A = 4: G = 2, the sum of eight Eq. (8) rows at spacing 2h), along a 1-cell
+// corridor G = 1/2, again exact; through a 1-cell doorway G stays near the doorway's own
+// conductance instead of shrinking with the pieces' size (as area / centroid distance would),
+// though it misses the doorway's spreading resistance (V-cycles alone then converge slowly
+// on a chain of such doorways; GMRES removes the few slow modes). Dirichlet contacts per
+// (axis, side) likewise, without the far side. The diagonal is the row's sum: each level is
+// a diagonally dominant M-matrix whose rows sum to zero away from Dirichlet cells (a
+// constant in a Neumann pocket is in its null space, as on the finest level) and, like the
+// finest level, non-symmetric where Eq. (9) doubles a weight.
 //
-// Transfers: restriction sums the residual over a piece (P^T). The correction is
-// interpolated linearly: along each axis an unknown takes from the piece its strongest link
-// reaches on its side of the centre the share of the J-K resistance between J's centre and
-// itself (1/4 on a regular grid); with a Dirichlet contact on that side instead, the same
-// share toward 0 (the error vanishes there). Smoother: Gauss-Seidel by colours (red-black on
-// the finest level, a greedy colouring below), each colour in parallel. Coarsest level: dense
-// or sparse LU.
+// Transfers: restriction sums the residual over a piece (consistent with the summed rows
+// above; the transpose of the prolongation contracted worse, 0.36 against 0.26 per cycle on
+// the room). Prolongation is linear along each axis (exact for affine functions on full
+// blocks: with the sum restriction the orders add to 3 > 2, as cell-centred multigrid
+// needs): an unknown offset by o from its piece's centroid along an axis takes, from each
+// piece its links reach on that side, the share of the J-K resistance between J's centroid
+// and itself, (o / A_J) G_JK (1/4 between full blocks, little across a doorway), split by
+// link weight; toward a Dirichlet contact the same share toward 0 (the error vanishes
+// there); toward a wall nothing (zero normal derivative). Smoother: red-black
+// Gauss-Seidel (over-relaxed, see MultigridParams). Coarsest level: dense or sparse LU.
 //
-// Measured on this project's grids: a V(1,1) cycle reduces the residual 5-15x in its first
-// cycles but settles near 0.5-0.8 per cycle on cluttered real maps (near-null modes of dead-
-// end pockets); as GMRES preconditioner it gives about 0.25 per iteration.
+// Measured (bench/solvers.cpp): a V(1,1) cycle contracts about 0.22 on the 51^3 room and
+// 0.45 on geb079 (0.32 and 0.54 with smoother_omega 1.1); levels shrink 5-7x each.
 #pragma once
 
 #include <Eigen/Core>
@@ -54,7 +57,8 @@ namespace harmex::field::detail {
 
 class Multigrid {
  public:
-  /// Builds the hierarchy; adds the entries it touched to setup_entries.
+  /// Builds the hierarchy; adds the entries it touched to setup_entries (see the .cpp for
+  /// what is counted).
   Multigrid(const DomainOperator& op, const MultigridParams& params, double& setup_entries);
   ~Multigrid();
   Multigrid(const Multigrid&) = delete;
@@ -64,6 +68,11 @@ class Multigrid {
   const Csr& level_a(int level) const { return *levels_[level].a; }
   /// The coarse unknown each unknown of a level belongs to (empty on the coarsest).
   const std::vector<int>& pieces(int level) const { return levels_[level].agg; }
+  /// Level coordinates of a level's unknowns (finest: cell index; below: block index).
+  const std::vector<Eigen::Vector3i>& coords(int level) const { return *levels_[level].coord; }
+  /// Prolongation from level + 1 to level in compressed rows (empty on the coarsest).
+  void prolongation(int level, std::vector<int>& ptr, std::vector<int>& col,
+                    std::vector<double>& w) const;
 
   /// One cycle on the finest level whose residual r = b - A x the caller has just computed:
   /// coarse correction from r, then pre + post smoothing sweeps (the top-level V(0, pre+post)
@@ -74,33 +83,42 @@ class Multigrid {
   void precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x, double& entries) const;
 
  private:
-  struct Contact {
-    int node;
-    int slot;    // 2 * axis + (side > 0)
-    double w;    // conductance from the node's centroid to the Dirichlet cells
-    double pos;  // their position along the axis (finest-cell units)
-  };
   struct Level {
     const Csr* a = nullptr;  // the finest level points into the operator
     Csr own;
-    std::vector<std::vector<int>> colours;  // rows no two of which are coupled
+    // The finest level points into the operator for its colours and coordinates, and has
+    // no centroid (its coordinates) or cell count (1) arrays: fresh memory is not free.
+    const std::vector<int>*red = nullptr, *black = nullptr;  // the two colours (parity)
+    const std::vector<Eigen::Vector3i>* coord = nullptr;     // level coordinates
+    std::vector<int> own_red, own_black;
+    std::vector<Eigen::Vector3i> own_coord;
+    Eigen::Vector3i dims{1, 1, 1};          // bounds of coord
     std::vector<Eigen::Vector3d> centroid;  // finest-cell units
     std::vector<double> cells;              // finest cells in each unknown
-    std::vector<Eigen::Vector3i> lo, hi;    // extent in finest cells
-    std::vector<Eigen::Vector3d> half_r;    // per axis, resistance centre -> boundary cells
-    std::vector<Eigen::Vector3d> rho;       // per axis, signed resistance from the piece's
-                                            // centre to this unknown's (set by coarsen)
-    std::vector<Contact> contacts;          // by node
+    Eigen::Vector3d centroid_of(int i) const {
+      return centroid.empty() ? (*coord)[i].cast<double>() : centroid[i];
+    }
+    double cells_of(int i) const { return cells.empty() ? 1.0 : cells[i]; }
+    std::vector<Eigen::Vector3i> lo, hi;  // bounding box in finest cells
+    Eigen::Vector3i lo_of(int i) const { return lo.empty() ? (*coord)[i] : lo[i]; }
+    Eigen::Vector3i hi_of(int i) const { return hi.empty() ? (*coord)[i] : hi[i]; }
+    /// Cross-section across an axis: cells over the extent along it (finest units).
+    double section(int i, int axis) const {
+      return cells_of(i) / static_cast<double>(hi_of(i)[axis] - lo_of(i)[axis] + 1);
+    }
+    // Dirichlet contacts by unknown: slot 2 * axis + (side > 0) and the conductance in this
+    // level's row.
+    std::vector<int> contact_ptr;
+    std::vector<int> contact_slot;
+    std::vector<double> contact_g;
     // Transfer to the next coarser level (empty on the coarsest):
     std::vector<int> agg;                  // unknown -> coarse unknown
     std::vector<int> member_ptr, members;  // coarse unknown -> its unknowns
-    std::vector<int> p_ptr, p_col;         // P in compressed rows
+    std::vector<int> p_ptr, p_col;         // P in compressed rows, in member order
     std::vector<double> p_w;
-    double prolong_entries = 0.0;
     mutable Eigen::VectorXd x, b, r;  // work vectors (x, b: this level's problem)
   };
 
-  void pair_up(Level& fine, Level& coarse, int max_extent, int& nc, double& setup_entries) const;
   void coarsen(Level& fine, Level& coarse, double& setup_entries) const;
   void smooth(const Level& l, const Eigen::VectorXd& b, Eigen::VectorXd& x, int sweeps,
               double& entries) const;

@@ -165,13 +165,14 @@ TEST(Solve, WarmStartMapsByWorldPositionAfterTheMapGrew) {
 }
 
 // Multigrid on awkward domains: it converges to a tight tolerance within a bounded number of
-// iterations, alone and as a GMRES preconditioner.
+// iterations as a GMRES preconditioner, and as V-cycles that hand over to GMRES when a cycle
+// stops contracting (the comb's chain of pinhole doorways is such a case: its coarse links
+// through a 1-cell doorway miss the doorway's spreading resistance, see multigrid.hpp).
 void expect_multigrid_robust(const DenseGrid& g, const CellIndex& sensor, int max_iterations) {
   for (Krylov k : {Krylov::kGmres, Krylov::kNone}) {
     SolverParams p;
     p.tolerance = 1e-8;
     p.multigrid.krylov = k;
-    p.multigrid.switch_to_krylov_above = 1.0;  // keep V-cycles alone for kNone
     p.max_iterations = 4 * max_iterations;
     HarmonicField f;
     const SolveSummary s = solve_harmonic(g, sensor, p, f);
@@ -248,6 +249,100 @@ TEST(Multigrid, PiecesNeverSpanAWall) {
     }
     EXPECT_EQ(seen.size(), m.size());
   }
+}
+
+// The hierarchy's invariants on a random world: every unknown of a level belongs to one
+// coarse unknown of the next, in its 2x2x2 block; coarse rows sum to zero exactly where no
+// finest cell below them touches a Dirichlet cell (Neumann walls keep constants in the null
+// space) and to more than zero where one does; prolongation rows away from Dirichlet cells
+// sum to 1 (a constant correction is interpolated exactly).
+TEST(Multigrid, HierarchyMapsEveryUnknownAndKeepsConstantsInTheNullSpace) {
+  DenseGrid g = testing::random_world(11, {30, 26, 18});
+  const auto s = testing::random_free_cell(g, 5);
+  ASSERT_TRUE(s);
+  const HarmonicField problem = make_exploration_problem(g, *s);
+  const detail::DomainOperator op = detail::build_operator(problem);
+  ASSERT_GT(op.a.n, 2000);
+  double setup = 0.0;
+  MultigridParams mp;
+  mp.coarsest_max_cells = 8;  // several levels
+  const detail::Multigrid mg(op, mp, setup);
+  ASSERT_GE(mg.levels(), 3);
+  EXPECT_GT(setup, 0.0);
+  std::vector<char> touches(op.a.n, 0);  // some finest cell below touches a Dirichlet cell
+  for (const detail::DirichletLink& l : op.dirichlet) touches[l.row] = 1;
+  for (int l = 0; l + 1 < mg.levels(); ++l) {
+    const std::vector<int>& piece = mg.pieces(l);
+    const detail::Csr& fine = mg.level_a(l);
+    const detail::Csr& coarse = mg.level_a(l + 1);
+    ASSERT_EQ(static_cast<int>(piece.size()), fine.n);
+    EXPECT_LT(coarse.n, fine.n);
+    std::vector<int> members(coarse.n, 0);
+    std::vector<char> coarse_touches(coarse.n, 0);
+    for (int i = 0; i < fine.n; ++i) {
+      ASSERT_GE(piece[i], 0);
+      ASSERT_LT(piece[i], coarse.n);
+      ++members[piece[i]];
+      EXPECT_EQ(mg.coords(l + 1)[piece[i]], Eigen::Vector3i(mg.coords(l)[i].array() / 2));
+      coarse_touches[piece[i]] |= touches[i];
+    }
+    for (int m : members) EXPECT_GT(m, 0);
+    for (int J = 0; J < coarse.n; ++J) {
+      double row = coarse.diag[J];
+      for (int k = coarse.ptr[J]; k < coarse.ptr[J + 1]; ++k) row -= coarse.w[k];
+      if (coarse_touches[J]) {
+        EXPECT_GT(row, 1e-9 * coarse.diag[J]) << "level " << l + 1 << " row " << J;
+      } else {
+        EXPECT_NEAR(row, 0.0, 1e-12 * coarse.diag[J]) << "level " << l + 1 << " row " << J;
+      }
+    }
+    std::vector<int> ptr, col;
+    std::vector<double> w;
+    mg.prolongation(l, ptr, col, w);
+    ASSERT_EQ(static_cast<int>(ptr.size()), fine.n + 1);
+    for (int i = 0; i < fine.n; ++i) {
+      double sum = 0.0;
+      for (int k = ptr[i]; k < ptr[i + 1]; ++k) {
+        EXPECT_GT(w[k], 0.0);
+        sum += w[k];
+      }
+      if (!touches[i]) {
+        EXPECT_NEAR(sum, 1.0, 1e-12) << "level " << l << " row " << i;
+      } else {
+        EXPECT_LE(sum, 1.0 + 1e-12);
+      }
+    }
+    touches = coarse_touches;
+  }
+}
+
+// A deterministic budget on the paper's room (19,108 unknowns): open space coarsens about
+// 6:1 per level, and the default solve (GMRES on V(1,1) cycles) meets 1e-6 within a bound
+// on cycles and work units, setup included; V-cycles alone within theirs. (The old pairwise
+// hierarchy needed 9 iterations and 95 units, 18 of them setup, here.)
+TEST(Multigrid, PaperRoomMeetsTheTargetWithinAFixedBudget) {
+  const DenseGrid g = testing::paper_room();
+  HarmonicField f;
+  SolverParams p;
+  const SolveSummary s = solve_harmonic(g, testing::paper_room_sensor(), p, f);
+  ASSERT_TRUE(s.converged()) << s.message;
+  EXPECT_EQ(s.interior_cells, 19108u);
+  EXPECT_LE(s.iterations, 8);
+  EXPECT_LE(s.work_units, 70.0);
+  EXPECT_GT(s.setup_work_units, 1.0);
+  EXPECT_LE(s.setup_work_units, 8.0);
+  EXPECT_GE(s.levels, 4);
+  p.multigrid.krylov = Krylov::kNone;
+  p.multigrid.switch_to_krylov_above = 1.0;
+  const SolveSummary v = solve_harmonic(g, testing::paper_room_sensor(), p, f);
+  ASSERT_TRUE(v.converged()) << v.message;
+  EXPECT_LE(v.iterations, 9);
+  EXPECT_LE(v.work_units, 50.0);
+  const HarmonicField problem = make_exploration_problem(g, testing::paper_room_sensor());
+  const detail::DomainOperator op = detail::build_operator(problem);
+  double setup = 0.0;
+  const detail::Multigrid mg(op, MultigridParams{}, setup);
+  EXPECT_LE(mg.level_a(1).n, op.a.n / 5);
 }
 
 TEST(Solve, RealMapSolvesToTheResidualTarget) {

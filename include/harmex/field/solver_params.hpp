@@ -39,15 +39,19 @@ enum class Krylov {
   kBiCGStab,  ///< Eigen's BiCGStab, two V-cycles per iteration (GMRES after a breakdown)
 };
 
-/// The multigrid cycle (see src/field/multigrid.cpp for the construction).
+/// The multigrid cycle (see src/field/multigrid.hpp for the construction).
 struct MultigridParams {
   int pre_smoothing = 1;   ///< red-black Gauss-Seidel sweeps before the coarse correction
   int post_smoothing = 1;  ///< ... and after it
-  /// Relaxation factor of the smoother (1: Gauss-Seidel; slight over-relaxation smooths the
-  /// 3D stencil better: about 8% fewer work units on the room and geb079).
-  double smoother_omega = 1.1;
-  int max_levels = 40;           ///< including the finest
-  int coarsest_max_cells = 150;  ///< coarsen until a level has at most this many unknowns
+  /// Relaxation factor of the red-black smoother (1: Gauss-Seidel). Red-black Gauss-Seidel
+  /// smooths the 3D 7-point stencil poorly (about 0.45 per sweep); over-relaxing helps:
+  /// measured per V(1,1) cycle, 0.26 -> 0.20 on the room and 0.50 -> 0.45 on geb079 going
+  /// from 1.2 to 1.3.
+  double smoother_omega = 1.3;
+  int max_levels = 40;  ///< including the finest
+  /// Coarsen until a level has at most this many unknowns (solved by dense LU, whose n^3 / 3
+  /// factorisation is part of the setup: small keeps it a fraction of a fine sweep).
+  int coarsest_max_cells = 64;
   /// Linear (rather than piecewise-constant) interpolation of the coarse correction.
   bool linear_interpolation = true;
   Krylov krylov = Krylov::kGmres;
