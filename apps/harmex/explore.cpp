@@ -33,6 +33,7 @@ struct ExploreOptions {
   double time_limit_s = 0.0;
   double robot_radius_m = 0.0;
   bool mode_2d = false;
+  bool mode_3d = false;
   std::string out;
   bool quiet = false;
   bool report = false;
@@ -110,6 +111,7 @@ int run_explore(const ExploreOptions& o) {
   const std::string world_file = resolve_world(o.world);
   sim::WorldSpec spec = io::load_world(world_file);
   if (o.mode_2d) spec.mode_2d = true;
+  if (o.mode_3d) spec.mode_2d = false;
   const sim::World world = sim::World::build(spec);
   const sim::GroundTruth truth(world);
   // The sensor: the depth camera, or rendered stereo with true or VO poses. Stereo depth is
@@ -222,7 +224,10 @@ void add_explore_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--robot-radius", opts->robot_radius_m, "Inflate obstacles by this (m)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_flag("--2d", opts->mode_2d, "Explore the horizontal plane of the start (yaw only)");
+  auto* flag_2d =
+      sub->add_flag("--2d", opts->mode_2d, "Explore the horizontal plane of the start (yaw only)");
+  sub->add_flag("--3d", opts->mode_3d, "Explore in 3D even if the world file says mode: 2d")
+      ->excludes(flag_2d);
   sub->add_option("--out", opts->out, "Run folder (default runs/<world>-<planner>-<seed>)");
   sub->add_option("--snapshot-every", opts->snapshot_every,
                   "Keep a field snapshot every K scans for the report (0: none)")

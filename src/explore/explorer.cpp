@@ -454,7 +454,9 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
     if (look.norm() > 1e-9) view_angles(look, yaw, pitch);
     if (params_.mode_2d) pitch = 0.0;
     r.path.push_back({position, prev_est, yaw, pitch, true, r.path_length_m});
+    t0 = Clock::now();
     pass_through_motion(r.path, move_begin);
+    r.time_s.sense += seconds_since(t0);  // a tracking source renders and tracks here too
     estimate = to_true.inverse() * camera_pose(position, yaw, pitch);
     if (w.reached_end) {
       if (course->target) ++arrivals[grid.linear(*course->target)];

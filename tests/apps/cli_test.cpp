@@ -32,8 +32,9 @@ TEST(Cli, HelpAndVersionExitZero) {
 }
 
 TEST(Cli, BadFlagsExitTwoWithOneLine) {
-  for (const char* args : {"", "no-such-command", "explore --max-scans -3",
-                           "explore --no-such-flag", "explore --seed banana"}) {
+  for (const char* args :
+       {"", "no-such-command", "explore --max-scans -3", "explore --no-such-flag",
+        "explore --seed banana", "explore --2d --3d"}) {
     const CliRun r = harmex(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
     EXPECT_EQ(count_lines(r.output), 1) << args << ": " << r.output;
@@ -81,6 +82,18 @@ std::pair<int, int> png_size(const std::filesystem::path& p) {
   if (!in || !std::equal(magic.begin(), magic.end(), h.begin())) return {0, 0};
   auto be32 = [&](int o) { return (h[o] << 24) | (h[o + 1] << 16) | (h[o + 2] << 8) | h[o + 3]; };
   return {be32(16), be32(20)};
+}
+
+TEST(CliExplore, ThreeDimensionalFlagOverridesAWorldFilesTwoDimensionalMode) {
+  // office's world file says mode: 2d; --3d explores it in 3D, --2d (or nothing) in 2D.
+  const auto dir = temp_dir("mode");
+  for (const auto& [flag, mode] : {std::pair{"--3d", "3d"}, std::pair{"", "2d"}}) {
+    const auto out = dir / mode;
+    const CliRun r = harmex("explore --world office --max-scans 1 --snapshot-every 0 --quiet " +
+                            std::string(flag) + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(read_json(out / "metrics.json")["mode"], mode) << flag;
+  }
 }
 
 TEST(CliExplore, RunFolderAndSameSeedSameMetrics) {
