@@ -29,7 +29,7 @@ struct ExploreOptions {
   std::string world = "paper_room";
   std::string planner = "harmonic";
   std::uint64_t seed = 0;
-  int max_scans = 1000;
+  int max_scans = 3000;
   double time_limit_s = 0.0;
   double robot_radius_m = 0.0;
   bool mode_2d = false;

@@ -42,6 +42,10 @@ void StreamlineParams::validate() const {
     throw InvalidArgument("streamline.progress_window_steps must be >= 2, got " +
                           std::to_string(progress_window_steps));
   }
+  if (max_fallbacks < 1) {
+    throw InvalidArgument("streamline.max_fallbacks must be >= 1, got " +
+                          std::to_string(max_fallbacks));
+  }
   if (fallback_cells < 1) {
     throw InvalidArgument("streamline.fallback_cells must be >= 1, got " +
                           std::to_string(fallback_cells));
@@ -289,7 +293,8 @@ Streamline follow_streamline(const map::DenseGrid& grid, const field::HarmonicFi
   };
   auto fall_back = [&](const char* /*why: gradient floor, blocked, no progress*/) {
     ++out.fallbacks;
-    discrete_left = params.fallback_cells;
+    discrete_left = out.fallbacks >= params.max_fallbacks ? std::numeric_limits<int>::max()
+                                                          : params.fallback_cells;
     window.clear();
   };
 

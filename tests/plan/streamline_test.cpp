@@ -169,6 +169,32 @@ TEST(Streamline, GuardFallsBackOnAFieldWithALocalMinimum) {
   EXPECT_EQ(s.status, StreamlineStatus::kStalled);
 }
 
+TEST(Streamline, RepeatedStallsHandTheRestOfThePathToDiscreteDescent) {
+  // A corridor whose field is flattened over a 30-cell band (still strictly falling, by a
+  // relative 1e-9 per cell: below the gradient floor) stalls the continuous path at every
+  // resume; after max_fallbacks the rest is discrete descent, which reaches the frontier.
+  DenseGrid g({60, 5, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
+  testing::fill_box(g, {59, 0, 0}, {59, 4, 0}, CellState::kUnknown);
+  field::HarmonicField f;
+  ASSERT_TRUE(field::solve_harmonic(g, CellIndex(2, 2, 0), converged(), f).converged());
+  const double base = f.phi(CellIndex(20, 2, 0));
+  for (int x = 20; x < 50; ++x)
+    for (int y = 0; y < 5; ++y)
+      f.set_phi(f.linear(CellIndex(x, y, 0)), base * (1 - 1e-9 * (x - 20)));
+  const Eigen::Vector3d start = g.center(CellIndex(2, 2, 0));
+  StreamlineParams capped;
+  capped.max_fallbacks = 4;
+  const Streamline s = follow_streamline(g, f, start, capped);
+  ASSERT_TRUE(s.reached_frontier) << s.message;
+  EXPECT_EQ(s.fallbacks, 4);
+  expect_stays_in_free_space(g, s);
+  StreamlineParams uncapped;
+  uncapped.max_fallbacks = 1000;
+  const Streamline u = follow_streamline(g, f, start, uncapped);
+  ASSERT_TRUE(u.reached_frontier) << u.message;
+  EXPECT_GT(u.fallbacks, 4);
+}
+
 TEST(Streamline, PlannerTightensAnUnconvergedSolveUntilTheStreamlineArrives) {
   DenseGrid g({24, 16, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   testing::fill_box(g, {23, 0, 0}, {23, 15, 0}, CellState::kUnknown);

@@ -57,7 +57,7 @@ struct ExplorerParams {
   map::MapParams map;               ///< resolution_m comes from the world
   Eigen::AlignedBox3d bounds;       ///< the part to explore; cells outside are walls
   double scan_spacing_m = 0.5;      ///< take a scan every this much path
-  int max_scans = 1000;             ///< stop with `max_scans` after this many scans
+  int max_scans = 3000;             ///< stop with `max_scans` after this many scans
   double time_limit_s = 0.0;        ///< stop with `time_limit` after this long (0: none)
   bool mode_2d = false;             ///< explore the horizontal plane of the start (Eq. 7)
   double robot_radius_m = 0.0;      ///< obstacles inflated by this for motion (0: a point)

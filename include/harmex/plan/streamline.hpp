@@ -41,6 +41,11 @@ struct StreamlineParams {
   int progress_window_steps = 12;
   /// Discrete steepest-descent cells taken per fallback before the RK4 path resumes.
   int fallback_cells = 2;
+  /// After this many fallbacks in one streamline the rest of the path is discrete descent:
+  /// where an inexact far field makes the continuous path stall again each time it resumes
+  /// (seen once in 1555 plans on geb079), the strictly falling discrete path still ends in a
+  /// frontier (or stalls on a true local minimum) within the domain's cells.
+  int max_fallbacks = 8;
   /// 0: 4 x the domain cells / step_cells + 100.
   int max_steps = 0;
   /// plan_harmonic_path: re-solves with tolerance x tighten_factor after a stall, at most
