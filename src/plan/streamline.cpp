@@ -135,6 +135,33 @@ class Follower {
     return f_.origin_m() + u * h_;
   }
 
+  // A direction at a point on (or beyond) a wall's mirror plane loses its component into
+  // that wall and keeps its full length along the plane: near a frontier cell above an
+  // unknown floor cell, say, the interpolated direction points mostly down, and stepping by
+  // it and projecting back would leave the path creeping on the spot. Nullopt if nothing
+  // is left along the planes (a stagnation point).
+  std::optional<Eigen::Vector3d> along_mirror_planes(const Eigen::Vector3d& p,
+                                                     Eigen::Vector3d d) const {
+    const Eigen::Vector3d u = (p - f_.origin_m()) / h_;
+    const CellIndex c(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+                      static_cast<int>(std::floor(u.z())));
+    bool changed = false;
+    for (int a = 0; a < (f_.is_2d() ? 2 : 3); ++a) {
+      const double frac = u[a] - c[a];
+      if ((d[a] > 0.0 && frac >= 0.5 - 1e-9 &&
+           f_.role(c + map::kFaceNeighbours[2 * a]) == CellRole::kWall) ||
+          (d[a] < 0.0 && frac <= 0.5 + 1e-9 &&
+           f_.role(c + map::kFaceNeighbours[2 * a + 1]) == CellRole::kWall)) {
+        d[a] = 0.0;
+        changed = true;
+      }
+    }
+    if (!changed) return d;
+    const double n = d.norm();
+    if (!(n > 1e-6)) return std::nullopt;
+    return Eigen::Vector3d(d / n);
+  }
+
   struct Move {
     enum Kind { kMoved, kReached, kBlocked } kind = kBlocked;
     Eigen::Vector3d point;
@@ -334,6 +361,7 @@ Streamline follow_streamline(const map::DenseGrid& grid, const field::HarmonicFi
     }
     double rel = 0.0;
     auto dir = fw.rk4(p, &rel);
+    if (dir && f.role(c) != CellRole::kSource) dir = fw.along_mirror_planes(p, *dir);
     if (!dir && f.role(c) == CellRole::kSource) {
       // At the source (a Dirichlet maximum) a symmetric neighbourhood cancels the central
       // difference: leave toward the lowest neighbour. Defined behaviour, not a fallback.
