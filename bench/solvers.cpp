@@ -1,7 +1,10 @@
 // Solver benchmark (issue 3): time and work units of every solver to the same accuracy
 // (relative residual 1e-6) on the paper's 51^3 room and on the real map geb079 at coarsening
 // 1, side by side in one run, each as a ratio to the paper's Gauss-Seidel; and what the
-// paper's own stop rule (Eq. (10), 1e-4) leaves behind. A plain table: `make bench`.
+// paper's own stop rule (Eq. (10), 1e-4) leaves behind. Multigrid runs twice: with fresh
+// allocations (as plan_harmonic_path solves today) and with a field::SolverWorkspace reused
+// from a solve of another problem (memory reused, never a solution: still a cold solve).
+// Every time includes the problem and operator construction. A plain table: `make bench`.
 //
 //   build/bench/harmex_bench_solvers [--quick]
 #include <Eigen/Core>
@@ -61,6 +64,22 @@ Row run(const std::string& name, const map::DenseGrid& g, const Eigen::Vector3d&
   return best;
 }
 
+// A cold solve (zero start, hierarchy built from scratch) that reuses a workspace and output
+// field: before each timed run the workspace solves another problem (the other sensor), so
+// what it reuses is memory, never a solution. The best of `repeats`.
+Row run_reused(const std::string& name, const map::DenseGrid& g, const Eigen::Vector3d& sensor,
+               const Eigen::Vector3d& other, const field::SolverParams& p, int repeats,
+               field::SolverWorkspace& ws, const field::HarmonicField* warm = nullptr) {
+  Row best;
+  field::HarmonicField out;
+  for (int r = 0; r < repeats; ++r) {
+    field::solve_harmonic(g, *g.cell_of(other), p, out, nullptr, &ws);
+    const field::SolveSummary s = field::solve_harmonic(g, *g.cell_of(sensor), p, out, warm, &ws);
+    if (r == 0 || s.time_s < best.s.time_s) best = {name, s, {}};
+  }
+  return best;
+}
+
 void print_table(const Case& c, const std::vector<Row>& rows, const Row& baseline) {
   std::printf("\n== %s: grid %d x %d x %d (%zu cells), %zu unknowns, %zu frontier cells\n",
               c.name.c_str(), c.grid.nx(), c.grid.ny(), c.grid.nz(), c.grid.size(),
@@ -89,7 +108,7 @@ int cluster_of(const map::DenseGrid& g, const map::CellIndex& c) {
 }
 
 void bench_case(const Case& c, bool quick) {
-  const int reps = quick ? 1 : 3;
+  const int reps = quick ? 1 : 5;
   std::vector<Row> rows;
   field::SolverParams paper;
   paper.type = field::SolverType::kGaussSeidel;  // kAuto: Eq. (10) with epsilon_t = 1e-4
@@ -106,30 +125,35 @@ void bench_case(const Case& c, bool quick) {
   field::SolverParams sor2 = params(field::SolverType::kSor);
   sor2.threads = 2;
   rows.push_back(run("sor, 2 threads", c.grid, c.sensor, sor2, reps));
+  // Multigrid without a workspace (every array freshly allocated, as plan_harmonic_path
+  // does today) and with one reused from a solve of the other sensor's problem.
+  field::SolverWorkspace ws;
   field::HarmonicField mg_field;
-  rows.push_back(run("multigrid + GMRES (default)", c.grid, c.sensor,
-                     params(field::SolverType::kMultigrid), reps, nullptr, &mg_field));
-  field::SolverParams two = params(field::SolverType::kMultigrid);
+  const field::SolverParams mg = params(field::SolverType::kMultigrid);
+  rows.push_back(
+      run("multigrid V-cycles (default)", c.grid, c.sensor, mg, reps, nullptr, &mg_field));
+  rows.push_back(
+      run_reused("  ... reused workspace", c.grid, c.sensor, c.moved_sensor, mg, reps, ws));
+  field::SolverParams two = mg;
   two.threads = 2;
-  rows.push_back(run("multigrid + GMRES, 2 threads", c.grid, c.sensor, two, reps));
-  field::SolverParams vc = params(field::SolverType::kMultigrid);
-  vc.multigrid.krylov = field::Krylov::kNone;
-  vc.multigrid.switch_to_krylov_above = 1.0;
-  rows.push_back(run("multigrid V-cycles alone", c.grid, c.sensor, vc, reps));
+  rows.push_back(run("multigrid V-cycles, 2 threads", c.grid, c.sensor, two, reps));
+  field::SolverParams gm = mg;
+  gm.multigrid.krylov = field::Krylov::kGmres;
+  rows.push_back(run("multigrid + GMRES", c.grid, c.sensor, gm, reps));
+  rows.push_back(
+      run_reused("  ... reused workspace", c.grid, c.sensor, c.moved_sensor, gm, reps, ws));
   // Warm starts the explorer sees: the same map re-solved tighter (from the paper-rule field),
   // the sensor moved about 1 m (replan after a move), and the map grown (other dims/origin).
-  rows.push_back(run("multigrid warm: from paper field", c.grid, c.sensor,
-                     params(field::SolverType::kMultigrid), reps, &paper_field));
-  rows.push_back(run("multigrid warm: sensor moved 1 m", c.grid, c.moved_sensor,
-                     params(field::SolverType::kMultigrid), reps, &mg_field));
-  rows.push_back(run("multigrid cold: sensor moved 1 m", c.grid, c.moved_sensor,
-                     params(field::SolverType::kMultigrid), reps));
+  rows.push_back(run("multigrid warm: from paper field", c.grid, c.sensor, mg, reps, &paper_field));
+  rows.push_back(
+      run("multigrid warm: sensor moved 1 m", c.grid, c.moved_sensor, mg, reps, &mg_field));
+  rows.push_back(run_reused("  ... reused workspace", c.grid, c.moved_sensor, c.sensor, mg, reps,
+                            ws, &mg_field));
+  rows.push_back(run("multigrid cold: sensor moved 1 m", c.grid, c.moved_sensor, mg, reps));
   if (c.smaller) {
     field::HarmonicField before;
-    run("(before growth)", *c.smaller, c.sensor, params(field::SolverType::kMultigrid), 1, nullptr,
-        &before);
-    rows.push_back(run("multigrid warm: map grew", c.grid, c.sensor,
-                       params(field::SolverType::kMultigrid), reps, &before));
+    run("(before growth)", *c.smaller, c.sensor, mg, 1, nullptr, &before);
+    rows.push_back(run("multigrid warm: map grew", c.grid, c.sensor, mg, reps, &before));
   }
   print_table(c, rows, baseline);
 

@@ -31,13 +31,13 @@ int ResidualSchedule::record(int sweep, double rel) {
 }
 
 SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params, double initial_rel,
-                           Eigen::VectorXd& x) {
+                           Vec x, Vec r, WorkspaceData& /*ws*/) {
   SolverRun run;
   const int max_it = default_max_iterations(params);
   const double sweep_entries = op.a.entries();
   if (params.effective_stop_rule() == StopRule::kMaxRelativeChange) {
     while (run.iterations < max_it) {
-      run.last_change = gauss_seidel_sweep(op.a, op.b, x);
+      run.last_change = gauss_seidel_sweep(op.a, op.b(), x);
       ++run.iterations;
       run.entries += sweep_entries;
       if (std::isnan(run.last_change)) {
@@ -54,12 +54,11 @@ SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params,
     return run;
   }
   ResidualSchedule schedule(params.tolerance);
-  Eigen::VectorXd r;
   int next_check = 0;
   while (true) {
     if (run.iterations == next_check || run.iterations == max_it) {
       const double rel =
-          run.iterations == 0 ? initial_rel : residual(op.a, op.b, x, r, false) / op.b_norm;
+          run.iterations == 0 ? initial_rel : residual(op.a, op.b(), x, r, false) / op.b_norm;
       run.entries += sweep_entries;
       run.check_entries += sweep_entries;
       if (!std::isfinite(rel)) {
@@ -75,7 +74,7 @@ SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params,
       if (run.iterations == max_it) break;
       next_check = std::min(schedule.record(run.iterations, rel), max_it);
     }
-    run.last_change = gauss_seidel_sweep(op.a, op.b, x);
+    run.last_change = gauss_seidel_sweep(op.a, op.b(), x);
     run.final_rel = std::numeric_limits<double>::quiet_NaN();  // x moved on
     ++run.iterations;
     run.entries += sweep_entries;

@@ -43,6 +43,14 @@ HarmonicField::HarmonicField(const Eigen::Vector3i& dims, const Eigen::Vector3d&
 HarmonicField::HarmonicField(const map::DenseGrid& grid)
     : HarmonicField(grid.dims(), grid.origin_m(), grid.cell_m()) {}
 
+void HarmonicField::reset(const map::DenseGrid& grid) {
+  dims_ = grid.dims();
+  origin_m_ = grid.origin_m();
+  cell_m_ = grid.cell_m();
+  roles_.assign(grid.size(), CellRole::kUnknown);
+  phi_.assign(grid.size(), 0.0);
+}
+
 bool HarmonicField::same_geometry(const map::DenseGrid& grid) const {
   return dims_ == grid.dims() && cell_m_ == grid.cell_m() &&
          (origin_m_ - grid.origin_m()).cwiseAbs().maxCoeff() <= 1e-9 * cell_m_;

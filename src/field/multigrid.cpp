@@ -22,26 +22,40 @@ constexpr int kMaxDenseUnknowns = 160;
 
 // Counting sort of 0..n-1 by group: ptr (ngroups + 1) and the members in index order.
 void group_members(const std::vector<int>& group, int ngroups, std::vector<int>& ptr,
-                   std::vector<int>& members) {
+                   std::vector<int>& members, std::vector<int>& fill) {
   ptr.assign(static_cast<std::size_t>(ngroups) + 1, 0);
   for (int g : group) ++ptr[g + 1];
   for (int g = 0; g < ngroups; ++g) ptr[g + 1] += ptr[g];
   members.resize(group.size());
-  std::vector<int> fill(ptr.begin(), ptr.end() - 1);
+  fill.assign(ptr.begin(), ptr.end() - 1);
   for (std::size_t i = 0; i < group.size(); ++i) members[fill[group[i]]++] = static_cast<int>(i);
 }
 
 }  // namespace
 
-Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, double& setup_entries)
-    : params_(params) {
-  levels_.reserve(static_cast<std::size_t>(params.max_levels));
-  levels_.emplace_back();
-  Level& top = levels_.back();
+Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params,
+                     double& setup_entries) {
+  build(op, params, setup_entries);
+}
+
+void Multigrid::build(const DomainOperator& op, const MultigridParams& params,
+                      double& setup_entries) {
+  params_ = params;
+  lu_.reset();
+  dense_lu_.reset();
+  lu_entries_ = 0.0;
+  coarsest_sweeps_ = 0;
+  // Reserved up front: the coarse levels point into themselves (a = &own), so levels_ must
+  // not reallocate while they are built (re-pointed below in any case).
+  levels_.reserve(static_cast<std::size_t>(std::max(params.max_levels, 1)));
+  if (levels_.empty()) levels_.emplace_back();
+  levels_in_use_ = 1;
+  Level& top = levels_[0];
   top.a = &op.a;
   top.red = &op.red;
   top.black = &op.black;
   top.coord = &op.coord;
+  top.dims = Eigen::Vector3i::Ones();
   const int n = op.a.n;
   for (int i = 0; i < n; ++i) top.dims = top.dims.cwiseMax(op.coord[i] + Eigen::Vector3i::Ones());
   // Contacts: per unknown, the Dirichlet links' axis, side and weight.
@@ -51,47 +65,51 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, do
   const std::size_t nd = op.dirichlet.size();
   top.contact_slot.resize(nd);
   top.contact_g.resize(nd);
-  {
-    std::vector<int> fill(top.contact_ptr.begin(), top.contact_ptr.end() - 1);
-    for (const DirichletLink& l : op.dirichlet) {
-      const int k = fill[l.row]++;
-      top.contact_slot[k] = 2 * l.axis + (l.side > 0 ? 1 : 0);
-      top.contact_g[k] = l.w;
-    }
+  fill_.assign(top.contact_ptr.begin(), top.contact_ptr.end() - 1);
+  for (const DirichletLink& l : op.dirichlet) {
+    const int k = fill_[l.row]++;
+    top.contact_slot[k] = 2 * l.axis + (l.side > 0 ? 1 : 0);
+    top.contact_g[k] = l.w;
   }
   // The coordinates' bounds, the contacts.
   setup_entries += 2.0 * n + 5.0 * static_cast<double>(nd);
 
-  while (static_cast<int>(levels_.size()) < params.max_levels &&
-         levels_.back().a->n > params.coarsest_max_cells) {
-    Level coarse;
-    coarsen(levels_.back(), coarse, setup_entries);
-    if (coarse.own.n == 0 || coarse.own.n > 0.9 * levels_.back().a->n) {
-      // No useful coarsening (a domain of scattered cells): stop here.
-      Level& f = levels_.back();
-      f.agg.clear();
-      f.members.clear();
-      f.member_ptr.clear();
-      f.p_ptr.clear();
-      f.p_col.clear();
-      f.p_w.clear();
-      break;
-    }
-    levels_.push_back(std::move(coarse));
-    Level& l = levels_.back();
-    l.a = &l.own;
-    l.red = &l.own_red;
-    l.black = &l.own_black;
-    l.coord = &l.own_coord;
+  while (levels_in_use_ < params.max_levels &&
+         levels_[levels_in_use_ - 1].a->n > params.coarsest_max_cells) {
+    if (static_cast<int>(levels_.size()) == levels_in_use_) levels_.emplace_back();
+    Level& fine = levels_[levels_in_use_ - 1];
+    Level& coarse = levels_[levels_in_use_];
+    coarsen(fine, coarse, setup_entries);
+    if (coarse.own.n == 0 || coarse.own.n > 0.9 * fine.a->n) break;  // no useful coarsening
+    coarse.a = &coarse.own;
+    coarse.red = &coarse.own_red;
+    coarse.black = &coarse.own_black;
+    coarse.coord = &coarse.own_coord;
+    ++levels_in_use_;
   }
-  for (std::size_t l = 1; l < levels_.size(); ++l) {
-    levels_[l].x.resize(levels_[l].a->n);
-    levels_[l].b.resize(levels_[l].a->n);
+  {
+    // The coarsest level transfers nothing (also when a deeper earlier build left arrays).
+    Level& f = levels_[levels_in_use_ - 1];
+    f.agg.clear();
+    f.members.clear();
+    f.member_ptr.clear();
+    f.p_ptr.clear();
+    f.p_col.clear();
+    f.p_w.clear();
   }
-  for (auto& l : levels_) l.r.resize(l.a->n);
+  for (int l = 1; l < levels_in_use_; ++l) {
+    Level& lev = levels_[l];
+    lev.a = &lev.own;
+    lev.red = &lev.own_red;
+    lev.black = &lev.own_black;
+    lev.coord = &lev.own_coord;
+    lev.x.view(lev.a->n);
+    lev.b.view(lev.a->n);
+  }
+  for (int l = 0; l < levels_in_use_; ++l) levels_[l].r.view(levels_[l].a->n);
 
   // The coarsest level: a dense or sparse LU when small enough, else many sweeps.
-  const Csr& c = *levels_.back().a;
+  const Csr& c = *levels_[levels_in_use_ - 1].a;
   if (c.n > 0 && c.n <= kMaxDenseUnknowns) {
     Eigen::MatrixXd m = Eigen::MatrixXd::Zero(c.n, c.n);
     for (int i = 0; i < c.n; ++i) {
@@ -125,6 +143,37 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params, do
 
 Multigrid::~Multigrid() = default;
 
+std::size_t Multigrid::reserved_bytes() const {
+  std::size_t bytes = 0;
+  const auto add = [&bytes](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
+  for (const Level& l : levels_) {
+    add(l.own.ptr);
+    add(l.own.col);
+    add(l.own.w);
+    add(l.own.diag);
+    add(l.own.inv_diag);
+    add(l.own.axis);
+    add(l.own_red);
+    add(l.own_black);
+    add(l.own_coord);
+    add(l.centroid);
+    add(l.cells);
+    add(l.lo);
+    add(l.hi);
+    add(l.contact_ptr);
+    add(l.contact_slot);
+    add(l.contact_g);
+    add(l.agg);
+    add(l.member_ptr);
+    add(l.members);
+    add(l.p_ptr);
+    add(l.p_col);
+    add(l.p_w);
+    bytes += l.x.bytes() + l.b.bytes() + l.r.bytes();
+  }
+  return bytes;
+}
+
 void Multigrid::prolongation(int level, std::vector<int>& ptr, std::vector<int>& col,
                              std::vector<double>& w) const {
   // Stored in member order; handed out in unknown order.
@@ -143,7 +192,7 @@ void Multigrid::prolongation(int level, std::vector<int>& ptr, std::vector<int>&
   }
 }
 
-void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const {
+void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) {
   const Csr& a = *fine.a;
   const int n = a.n;
 
@@ -158,8 +207,8 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
   std::vector<int>& agg = fine.agg;
   agg.assign(n, -1);
   int nc = 0;
-  std::vector<int> stack;
-  stack.reserve(64);
+  std::vector<int>& stack = stack_;
+  stack.clear();
   for (int s = 0; s < n; ++s) {
     if (agg[s] >= 0) continue;
     agg[s] = nc;
@@ -183,7 +232,7 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
     coarse.own.n = nc;  // the caller stops coarsening
     return;
   }
-  group_members(agg, nc, fine.member_ptr, fine.members);
+  group_members(agg, nc, fine.member_ptr, fine.members, fill_);
 
   // 2. Geometry of the pieces: coordinates, cells, centroids (finest-cell units).
   coarse.dims = bd;
@@ -200,6 +249,8 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
     coarse.lo[J] = coarse.lo[J].cwiseMin(fine.lo_of(i));
     coarse.hi[J] = coarse.hi[J].cwiseMax(fine.hi_of(i));
   }
+  coarse.own_red.clear();
+  coarse.own_black.clear();
   coarse.own_red.reserve(nc / 2 + 1);
   coarse.own_black.reserve(nc / 2 + 1);
   for (int J = 0; J < nc; ++J) {
@@ -218,31 +269,35 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
   c.ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
   c.diag.assign(nc, 0.0);
   c.inv_diag.assign(nc, 0.0);
+  c.col.clear();
+  c.w.clear();
+  c.axis.clear();
   c.col.reserve(static_cast<std::size_t>(nc) * 7);
   c.w.reserve(c.col.capacity());
   c.axis.reserve(c.col.capacity());
   coarse.contact_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  coarse.contact_slot.clear();
+  coarse.contact_g.clear();
   fine.p_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
   fine.p_col.clear();
   fine.p_w.clear();
   fine.p_col.reserve(static_cast<std::size_t>(n) * 4);
   fine.p_w.reserve(static_cast<std::size_t>(n) * 4);
-  std::vector<int> marker(nc, -1);
+  std::vector<int>& marker = marker_;
+  marker.assign(nc, -1);
   const bool linear = params_.linear_interpolation;
   // Per coarse entry: the summed link weight and the weighted positions of the linked
   // unknowns on either side; per contact slot: the summed conductance and position.
-  std::vector<double> end_j, end_k;
+  std::vector<double>& end_j = end_j_;
+  std::vector<double>& end_k = end_k_;
+  end_j.clear();
+  end_k.clear();
   end_j.reserve(c.col.capacity());
   end_k.reserve(c.col.capacity());
   double slot_g[6], slot_moment[6], slot_coarse_g[6];
-  struct Candidate {
-    int piece;
-    int axis;
-    double w;
-  };
-  std::vector<Candidate> cand;
-  std::vector<double> row_w;  // the prolongation row under construction, by coarse column
-  std::vector<int> row_col;
+  std::vector<Candidate>& cand = cand_;
+  std::vector<double>& row_w = row_w_;  // the prolongation row under construction
+  std::vector<int>& row_col = row_col_;
   for (int J = 0; J < nc; ++J) {
     const int row_start = static_cast<int>(c.col.size());
     const Eigen::Vector3d& cj = coarse.centroid[J];
@@ -308,6 +363,7 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
 
     // Prolongation rows of J's members: own piece first, then the pieces on the side of J's
     // centroid the member lies on, per axis, sharing the offset's fraction by link weight.
+    const double section_j[3] = {coarse.section(J, 0), coarse.section(J, 1), coarse.section(J, 2)};
     for (int m = fine.member_ptr[J]; m < fine.member_ptr[J + 1]; ++m) {
       const int i = fine.members[m];
       row_col.assign(1, J);
@@ -336,14 +392,12 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
         for (const Candidate& e : cand) {
           const int ax = e.axis;
           // The share of the J-K (or J-contact) resistance between J's centroid and i.
-          const double r_off = std::abs(off[ax]) / coarse.section(J, ax);
+          const double r_off = std::abs(off[ax]) / section_j[ax];
           double t;
           if (e.piece >= 0) {
-            double g = 0.0;
-            for (int q = c.ptr[J]; q < c.ptr[J + 1]; ++q) {
-              if (c.col[q] == e.piece) g = c.w[q];
-            }
-            t = std::min(r_off * g, 0.5);
+            // marker still holds each linked piece's entry in row J (built above).
+            assert(marker[e.piece] >= c.ptr[J] && c.col[marker[e.piece]] == e.piece);
+            t = std::min(r_off * c.w[marker[e.piece]], 0.5);
           } else {
             t = std::min(r_off * slot_coarse_g[-1 - e.piece], 1.0);
           }
@@ -381,8 +435,7 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) const
                    2.0 * static_cast<double>(fine.p_col.size()) + n;
 }
 
-void Multigrid::smooth(const Level& l, const Eigen::VectorXd& b, Eigen::VectorXd& x, int sweeps,
-                       double& entries) const {
+void Multigrid::smooth(const Level& l, CVec b, Vec x, int sweeps, double& entries) const {
   for (int s = 0; s < sweeps; ++s) {
     relax_rows(*l.a, *l.red, b, x, params_.smoother_omega, false);
     relax_rows(*l.a, *l.black, b, x, params_.smoother_omega, false);
@@ -390,10 +443,10 @@ void Multigrid::smooth(const Level& l, const Eigen::VectorXd& b, Eigen::VectorXd
   entries += sweeps * l.a->entries();
 }
 
-void Multigrid::restrict_to(int l, const Eigen::VectorXd& r) const {
+void Multigrid::restrict_to(int l, CVec r) const {
   const Level& f = levels_[l];
-  Eigen::VectorXd& cb = levels_[l + 1].b;
   const int nc = levels_[l + 1].a->n;
+  double* cb = levels_[l + 1].b.view(nc).data();
 #pragma omp parallel for schedule(static) if (nc >= kParallelMinRows)
   for (int J = 0; J < nc; ++J) {
     double s = 0.0;
@@ -402,10 +455,10 @@ void Multigrid::restrict_to(int l, const Eigen::VectorXd& r) const {
   }
 }
 
-void Multigrid::prolong_add(int l, Eigen::VectorXd& x, double& entries) const {
+void Multigrid::prolong_add(int l, Vec x, double& entries) const {
   const Level& f = levels_[l];
-  const Eigen::VectorXd& cx = levels_[l + 1].x;
   const int n = f.a->n;
+  const double* cx = levels_[l + 1].x.view(levels_[l + 1].a->n).data();
   const int* ptr = f.p_ptr.data();
   const int* col = f.p_col.data();
   const double* w = f.p_w.data();
@@ -420,8 +473,7 @@ void Multigrid::prolong_add(int l, Eigen::VectorXd& x, double& entries) const {
   entries += static_cast<double>(f.p_col.size());
 }
 
-void Multigrid::coarsest_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                               double& entries) const {
+void Multigrid::coarsest_solve(CVec b, Vec x, double& entries) const {
   if (dense_lu_) {
     x = dense_lu_->solve(b);
     entries += lu_entries_;
@@ -432,29 +484,29 @@ void Multigrid::coarsest_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x,
     entries += lu_entries_;
     return;
   }
-  smooth(levels_.back(), b, x, coarsest_sweeps_, entries);
+  smooth(levels_[levels_in_use_ - 1], b, x, coarsest_sweeps_, entries);
 }
 
-void Multigrid::vcycle(int l, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_guess,
-                       double& entries) const {
+void Multigrid::vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) const {
   const Level& lev = levels_[l];
   if (zero_guess) x.setZero();
   if (l + 1 == levels()) {
     coarsest_solve(b, x, entries);
     return;
   }
+  const int n = lev.a->n;
   smooth(lev, b, x, params_.pre_smoothing, entries);
-  residual(*lev.a, b, x, lev.r);
+  residual(*lev.a, b, x, lev.r.view(n));
   entries += lev.a->entries();
-  restrict_to(l, lev.r);
-  entries += lev.a->n;
-  vcycle(l + 1, levels_[l + 1].b, levels_[l + 1].x, true, entries);
+  restrict_to(l, lev.r.view(n));
+  entries += n;
+  const Level& next = levels_[l + 1];
+  vcycle(l + 1, next.b.view(next.a->n), next.x.view(next.a->n), true, entries);
   prolong_add(l, x, entries);
   smooth(lev, b, x, params_.post_smoothing, entries);
 }
 
-void Multigrid::correct(const Eigen::VectorXd& b, const Eigen::VectorXd& r, Eigen::VectorXd& x,
-                        double& entries) const {
+void Multigrid::correct(CVec b, CVec r, Vec x, double& entries) const {
   const Level& top = levels_[0];
   if (levels() == 1) {
     // A single level: the direct solve of a small problem (or plain smoothing).
@@ -467,13 +519,13 @@ void Multigrid::correct(const Eigen::VectorXd& b, const Eigen::VectorXd& r, Eige
   }
   restrict_to(0, r);
   entries += top.a->n;
-  vcycle(1, levels_[1].b, levels_[1].x, true, entries);
+  const Level& next = levels_[1];
+  vcycle(1, next.b.view(next.a->n), next.x.view(next.a->n), true, entries);
   prolong_add(0, x, entries);
   smooth(top, b, x, params_.pre_smoothing + params_.post_smoothing, entries);
 }
 
-void Multigrid::precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x, double& entries) const {
-  x.resize(b.size());
+void Multigrid::precondition(CVec b, Vec x, double& entries) const {
   vcycle(0, b, x, true, entries);
 }
 

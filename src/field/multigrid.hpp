@@ -57,6 +57,8 @@ namespace harmex::field::detail {
 
 class Multigrid {
  public:
+  /// An empty hierarchy; build() fills it.
+  Multigrid() = default;
   /// Builds the hierarchy; adds the entries it touched to setup_entries (see the .cpp for
   /// what is counted).
   Multigrid(const DomainOperator& op, const MultigridParams& params, double& setup_entries);
@@ -64,7 +66,14 @@ class Multigrid {
   Multigrid(const Multigrid&) = delete;
   Multigrid& operator=(const Multigrid&) = delete;
 
-  int levels() const { return static_cast<int>(levels_.size()); }
+  /// (Re)builds the hierarchy for op, reusing the arrays of an earlier build (a solver
+  /// workspace keeps one Multigrid across solves). The result does not depend on what was
+  /// built before.
+  void build(const DomainOperator& op, const MultigridParams& params, double& setup_entries);
+  /// Bytes held by the levels' arrays (capacity, not size).
+  std::size_t reserved_bytes() const;
+
+  int levels() const { return levels_in_use_; }
   const Csr& level_a(int level) const { return *levels_[level].a; }
   /// The coarse unknown each unknown of a level belongs to (empty on the coarsest).
   const std::vector<int>& pieces(int level) const { return levels_[level].agg; }
@@ -77,10 +86,9 @@ class Multigrid {
   /// One cycle on the finest level whose residual r = b - A x the caller has just computed:
   /// coarse correction from r, then pre + post smoothing sweeps (the top-level V(0, pre+post)
   /// lets the caller's convergence check reuse the residual). Adds entries touched.
-  void correct(const Eigen::VectorXd& b, const Eigen::VectorXd& r, Eigen::VectorXd& x,
-               double& entries) const;
+  void correct(CVec b, CVec r, Vec x, double& entries) const;
   /// One V(pre, post) cycle from a zero guess: x ~ A^-1 b (the Krylov preconditioner).
-  void precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x, double& entries) const;
+  void precondition(CVec b, Vec x, double& entries) const;
 
  private:
   struct Level {
@@ -116,20 +124,30 @@ class Multigrid {
     std::vector<int> member_ptr, members;  // coarse unknown -> its unknowns
     std::vector<int> p_ptr, p_col;         // P in compressed rows, in member order
     std::vector<double> p_w;
-    mutable Eigen::VectorXd x, b, r;  // work vectors (x, b: this level's problem)
+    mutable Buffer x, b, r;  // work vectors (x, b: this level's problem), a->n used
   };
 
-  void coarsen(Level& fine, Level& coarse, double& setup_entries) const;
-  void smooth(const Level& l, const Eigen::VectorXd& b, Eigen::VectorXd& x, int sweeps,
-              double& entries) const;
-  void restrict_to(int l, const Eigen::VectorXd& r) const;
-  void prolong_add(int l, Eigen::VectorXd& x, double& entries) const;
-  void vcycle(int l, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_guess,
-              double& entries) const;
-  void coarsest_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double& entries) const;
+  void coarsen(Level& fine, Level& coarse, double& setup_entries);
+  void smooth(const Level& l, CVec b, Vec x, int sweeps, double& entries) const;
+  void restrict_to(int l, CVec r) const;
+  void prolong_add(int l, Vec x, double& entries) const;
+  void vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) const;
+  void coarsest_solve(CVec b, Vec x, double& entries) const;
 
   MultigridParams params_;
+  // levels_[0, levels_in_use_) are this build's; any further ones keep an earlier, deeper
+  // build's arrays for the next build.
   std::vector<Level> levels_;
+  int levels_in_use_ = 0;
+  // Scratch of coarsen(), kept for the next level and build.
+  std::vector<int> marker_, stack_, fill_, row_col_;
+  std::vector<double> end_j_, end_k_, row_w_;
+  struct Candidate {
+    int piece;
+    int axis;
+    double w;
+  };
+  std::vector<Candidate> cand_;
   std::unique_ptr<Eigen::SparseLU<Eigen::SparseMatrix<double>>> lu_;
   std::unique_ptr<Eigen::PartialPivLU<Eigen::MatrixXd>> dense_lu_;
   double lu_entries_ = 0.0;

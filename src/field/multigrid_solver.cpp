@@ -1,15 +1,16 @@
-// The multigrid solve: GMRES (restarted, right-preconditioned by one V-cycle) by default,
-// V-cycles alone, or Eigen's BiCGStab.
+// The multigrid solve: V-cycles alone by default (handing over to GMRES when a cycle stops
+// contracting), GMRES (restarted, right-preconditioned by one V-cycle), or Eigen's BiCGStab.
 //
 // Why not CG: the mirrored Neumann stencil is non-symmetric (Eq. (9) weighs a wall cell's
 // neighbour 2, that neighbour weighs it back 1), so CG's optimality and even its convergence
 // are lost. Right preconditioning keeps the true residual ||b - A x|| the quantity the Krylov
 // method minimises (GMRES) or tracks (BiCGStab), so the stop test means the same as for the
-// other solvers. GMRES is the default: on the real maps the V-cycle leaves a few slow,
-// localised modes (dead-end pockets behind narrow channels), which GMRES removes in a few
-// iterations at one cycle each; BiCGStab needs two cycles per iteration and Eigen's broke
-// down on geb079 (it falls back to GMRES); V-cycles alone hand over to GMRES when a cycle
-// contracts less than switch_to_krylov_above.
+// other solvers. Where the V-cycle leaves a few slow, localised modes (dead-end pockets
+// behind narrow channels, a chain of 1-cell doorways) GMRES removes them in a few iterations
+// at one cycle each, so V-cycles alone hand over to GMRES when a cycle contracts less than
+// switch_to_krylov_above; where the cycle contracts well (the room, geb079) GMRES's extra
+// product and orthogonalisation per cycle cost more than they save. BiCGStab needs two
+// cycles per iteration and Eigen's broke down on geb079 (it falls back to GMRES).
 #include <Eigen/IterativeLinearSolvers>
 #include <chrono>
 #include <cmath>
@@ -101,8 +102,8 @@ class MultigridPreconditioner {
   }
   template <typename Rhs>
   Eigen::VectorXd solve(const Rhs& b) const {
-    Eigen::VectorXd x;
     const Eigen::VectorXd bb = b;
+    Eigen::VectorXd x(bb.size());
     mg_->precondition(bb, x, *entries_);
     ++applications_;
     return x;
@@ -140,21 +141,21 @@ namespace harmex::field::detail {
 namespace {
 
 // BiCGStab from x; returns the iterations used. Stops on Eigen's recursive residual, then
-// re-checks the true residual and restarts if the two drifted apart.
-int bicgstab(const DomainOperator& op, const Multigrid& mg, double tol, int max_iterations,
-             Eigen::VectorXd& x, double& entries, double& true_rel, double& last_change) {
+// re-checks the true residual and restarts if the two drifted apart. (Eigen's solver
+// allocates its own vectors: BiCGStab is not the default.)
+int bicgstab(const DomainOperator& op, const Multigrid& mg, double tol, int max_iterations, Vec x,
+             Vec r, double& entries, double& true_rel, double& last_change) {
   MatrixFreeOperator a(op.a, entries);
   Eigen::BiCGSTAB<MatrixFreeOperator, MultigridPreconditioner> solver;
   solver.preconditioner().set(&mg, &entries);
   solver.compute(a);
   int used = 0;
-  Eigen::VectorXd r;
   for (int attempt = 0; attempt < 4 && used < max_iterations; ++attempt) {
     solver.setTolerance(tol);
     solver.setMaxIterations(max_iterations - used);
     const Eigen::VectorXd before = x;
     const int apps_before = solver.preconditioner().applications();
-    const Eigen::VectorXd next = solver.solveWithGuess(op.b, x);
+    const Eigen::VectorXd next = solver.solveWithGuess(op.b(), before);
     // Two V-cycles per iteration; counted from the cycles, as Eigen's count restarts.
     const int its = (solver.preconditioner().applications() - apps_before + 1) / 2;
     used += its;
@@ -163,7 +164,7 @@ int bicgstab(const DomainOperator& op, const Multigrid& mg, double tol, int max_
     if (!next.allFinite()) break;
     x = next;
     if (its > 0) last_change = max_relative_change(x, before);
-    true_rel = residual(op.a, op.b, x, r) / op.b_norm;
+    true_rel = residual(op.a, op.b(), x, r) / op.b_norm;
     entries += op.a.entries();
     if (true_rel <= tol || its == 0) break;
   }
@@ -175,8 +176,7 @@ int bicgstab(const DomainOperator& op, const Multigrid& mg, double tol, int max_
 // residual estimate is the true residual ||b - A x||, so the stop test means what it means
 // for every other solver. Returns the iterations (V-cycles) used.
 int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_iterations,
-          int restart, Eigen::VectorXd& x, Eigen::VectorXd& r, double& entries, double& true_rel,
-          double& last_change) {
+          int restart, Vec x, Vec r, WorkspaceData& ws, double& entries, double& true_rel) {
   const int n = op.a.n;
   const double target = tol * op.b_norm;
   // r holds b - A x on entry (the caller's last check of this x).
@@ -184,36 +184,36 @@ int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_ite
   entries += n;
   int used = 0;
   const int m_max = std::max(1, std::min(restart, max_iterations));
-  // The Krylov basis and its preconditioned images grow one vector per iteration and are
-  // kept for the restarts: a solve that converges in 8 iterations touches 8 + 8 vectors,
-  // not the restart's 2 x 20 (fresh pages cost more than the sweeps that fill them).
-  std::vector<Eigen::VectorXd> v, z;
-  v.reserve(m_max + 1);
-  z.reserve(m_max);
+  // The Krylov basis and its preconditioned images grow one vector per iteration (in the
+  // workspace, which keeps them for the next solve): a solve that converges in 8
+  // iterations touches 8 + 8 vectors, not the restart's 2 x 20.
+  if (static_cast<int>(ws.krylov_v.size()) < m_max + 1) ws.krylov_v.resize(m_max + 1);
+  if (static_cast<int>(ws.krylov_z.size()) < m_max) ws.krylov_z.resize(m_max);
+  const auto v = [&](int i) { return ws.krylov_v[i].view(n); };
+  const auto z = [&](int i) { return ws.krylov_z[i].view(n); };
   Eigen::MatrixXd h(m_max + 1, m_max);
-  Eigen::VectorXd g(m_max + 1), cs(m_max), sn(m_max), w(n), before(n);
+  Eigen::VectorXd g(m_max + 1), cs(m_max), sn(m_max);
+  auto w = ws.w.view(n);
   while (beta > target && used < max_iterations) {
     const int m = std::min(m_max, max_iterations - used);
     h.setZero();
     g.setZero();
-    if (v.empty()) v.emplace_back(n);
-    v[0] = r / beta;
+    v(0) = r / beta;
     g[0] = beta;
     int k = 0;
     for (int j = 0; j < m; ++j) {
-      if (static_cast<int>(z.size()) <= j) z.emplace_back(n);
-      if (static_cast<int>(v.size()) <= j + 1) v.emplace_back(n);
-      mg.precondition(v[j], z[j], entries);
-      apply(op.a, z[j], w);
+      mg.precondition(v(j), z(j), entries);
+      apply(op.a, z(j), w);
       entries += op.a.entries();
       for (int i = 0; i <= j; ++i) {  // modified Gram-Schmidt
-        h(i, j) = w.dot(v[i]);
-        w -= h(i, j) * v[i];
+        auto vi = v(i);
+        h(i, j) = w.dot(vi);
+        w -= h(i, j) * vi;
       }
       h(j + 1, j) = w.norm();
       entries += (2.0 * (j + 1) + 3.0) * n;
       const bool breakdown = !(h(j + 1, j) > 0.0);  // the Krylov space is invariant
-      if (!breakdown) v[j + 1] = w / h(j + 1, j);
+      if (!breakdown) v(j + 1) = w / h(j + 1, j);
       for (int i = 0; i < j; ++i) {  // earlier Givens rotations
         const double t = cs[i] * h(i, j) + sn[i] * h(i + 1, j);
         h(i + 1, j) = -sn[i] * h(i, j) + cs[i] * h(i + 1, j);
@@ -231,13 +231,11 @@ int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_ite
       if (std::abs(g[j + 1]) <= target || breakdown) break;
     }
     const Eigen::VectorXd y = h.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
-    before = x;
-    for (int i = 0; i < k; ++i) x += y[i] * z[i];
+    for (int i = 0; i < k; ++i) x += y[i] * z(i);
     entries += static_cast<double>(k) * n;
-    last_change = max_relative_change(x, before);
     // The true residual, not GMRES's estimate: the stop test and the reported residual.
-    beta = residual(op.a, op.b, x, r);
-    entries += op.a.entries() + 2.0 * n;
+    beta = residual(op.a, op.b(), x, r);
+    entries += op.a.entries();
     if (!std::isfinite(beta)) break;
   }
   true_rel = beta / op.b_norm;
@@ -247,7 +245,7 @@ int gmres(const DomainOperator& op, const Multigrid& mg, double tol, int max_ite
 }  // namespace
 
 SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, double initial_rel,
-                        const Eigen::VectorXd& r0, Eigen::VectorXd& x) {
+                        Vec x, Vec r, WorkspaceData& ws) {
   SolverRun run;
   const int max_it = default_max_iterations(params);
   const double tol = params.tolerance;
@@ -263,22 +261,23 @@ SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, do
     return run;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const Multigrid mg(op, params.multigrid, run.setup_entries);
+  Multigrid& mg = ws.mg;
+  mg.build(op, params.multigrid, run.setup_entries);
   run.setup_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.entries += run.setup_entries;
   run.levels = mg.levels();
 
-  Eigen::VectorXd r = r0;
   bool use_krylov = params.multigrid.krylov != Krylov::kNone;
-  Eigen::VectorXd previous;
+  // Eq. (10) is not tracked per cycle: solve_dirichlet measures it with one Gauss-Seidel
+  // sweep on the returned field, the same way for every solver but the paper's.
+  auto previous = ws.previous.view(op.a.n);
   while (!use_krylov && rel > tol && run.iterations < max_it) {
-    previous = x;
-    mg.correct(op.b, r, x, run.entries);
+    previous = x;  // restored if the cycle breaks down
+    mg.correct(op.b(), r, x, run.entries);
     ++run.iterations;
     const double before = rel;
-    rel = residual(op.a, op.b, x, r) / op.b_norm;
-    run.entries += op.a.entries() + 2.0 * op.a.n;  // the residual, the copy and Eq. (10)
-    run.last_change = max_relative_change(x, previous);
+    rel = residual(op.a, op.b(), x, r) / op.b_norm;
+    run.entries += op.a.entries() + op.a.n;  // the residual and the copy
     if (!std::isfinite(rel)) {
       x = previous;
       run.final_rel = std::numeric_limits<double>::quiet_NaN();
@@ -295,17 +294,17 @@ SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, do
   if (use_krylov && rel > tol && run.iterations < max_it) {
     double true_rel = rel;
     if (params.multigrid.krylov == Krylov::kBiCGStab) {
-      run.iterations +=
-          bicgstab(op, mg, tol, max_it - run.iterations, x, run.entries, true_rel, run.last_change);
+      run.iterations += bicgstab(op, mg, tol, max_it - run.iterations, x, r, run.entries, true_rel,
+                                 run.last_change);
       if (true_rel > tol) {
-        residual(op.a, op.b, x, r);  // GMRES starts from the residual of BiCGStab's x
+        residual(op.a, op.b(), x, r);  // GMRES starts from the residual of BiCGStab's x
         run.entries += op.a.entries();
       }
     }
     if (true_rel > tol && run.iterations < max_it) {
       // GMRES (also after a BiCGStab breakdown, from its last finite iterate).
       run.iterations += gmres(op, mg, tol, max_it - run.iterations, params.multigrid.gmres_restart,
-                              x, r, run.entries, true_rel, run.last_change);
+                              x, r, ws, run.entries, true_rel);
     }
     rel = true_rel;
   }

@@ -11,80 +11,112 @@ namespace harmex::field::detail {
 
 DomainOperator build_operator(const HarmonicField& field) {
   DomainOperator op;
+  std::vector<int> index;
+  build_operator(field, op, index);
+  return op;
+}
+
+void build_operator(const HarmonicField& field, DomainOperator& op, std::vector<int>& index) {
+  // Cells in lexicographic order (x fastest) with their neighbours found by stride, not by
+  // unlinear()'s divisions and role()'s bounds test per neighbour: on geb079 (0.46 M cells)
+  // that halved the assembly. Every array is rebuilt in place (assign, clear), so a reused
+  // operator keeps its capacity.
   const std::size_t size = field.size();
-  std::vector<int> index(size, -1);
+  const std::vector<CellRole>& roles = field.roles();
+  const std::vector<double>& phi = field.values();
+  index.resize(size);
   int n = 0;
   for (std::size_t i = 0; i < size; ++i) {
-    if (field.role(i) == CellRole::kInterior) index[i] = n++;
+    index[i] = roles[i] == CellRole::kInterior ? n++ : -1;
   }
+  const Eigen::Vector3i dims = field.dims();
+  const std::ptrdiff_t stride[3] = {1, dims.x(), static_cast<std::ptrdiff_t>(dims.x()) * dims.y()};
+  const int axes = field.is_2d() ? 2 : 3;
   op.a.n = n;
-  op.a.ptr.assign(static_cast<std::size_t>(n) + 1, 0);
-  op.a.col.reserve(static_cast<std::size_t>(n) * (field.is_2d() ? 4 : 6));
+  op.a.ptr.resize(static_cast<std::size_t>(n) + 1);
+  op.a.ptr[0] = 0;
+  op.a.col.clear();
+  op.a.w.clear();
+  op.a.axis.clear();
+  op.a.col.reserve(static_cast<std::size_t>(n) * 2 * axes);
   op.a.w.reserve(op.a.col.capacity());
   op.a.axis.reserve(op.a.col.capacity());
   op.a.diag.resize(n);
   op.a.inv_diag.resize(n);
-  op.b = Eigen::VectorXd::Zero(n);
+  op.rhs.assign(n, 0.0);
   op.cell.resize(n);
   op.coord.resize(n);
+  op.red.clear();
+  op.black.clear();
   op.red.reserve(n / 2 + 1);
   op.black.reserve(n / 2 + 1);
-  const int axes = field.is_2d() ? 2 : 3;
+  op.dirichlet.clear();
   int row = 0;
-  for (std::size_t i = 0; i < size; ++i) {
-    if (index[i] < 0) continue;
-    const map::CellIndex c = field.unlinear(i);
-    op.cell[row] = i;
-    op.coord[row] = c;
-    ((c.x() + c.y() + c.z()) % 2 == 0 ? op.red : op.black).push_back(row);
-    double d = 0.0;
-    double rhs = 0.0;
-    for (int a = 0; a < axes; ++a) {
-      const map::CellIndex nb[2] = {c + map::kFaceNeighbours[2 * a],
-                                    c + map::kFaceNeighbours[2 * a + 1]};
-      const bool has[2] = {in_domain(field.role(nb[0])), in_domain(field.role(nb[1]))};
-      if (!has[0] && !has[1]) continue;  // both missing: the axis drops out
-      // Eq. (9): with one neighbour missing, the present one stands for both.
-      const double weight = (has[0] && has[1]) ? 1.0 : 2.0;
-      for (int s = 0; s < 2; ++s) {
-        if (!has[s]) continue;
-        const std::size_t j = field.linear(nb[s]);
-        if (index[j] >= 0) {
-          op.a.col.push_back(index[j]);
-          op.a.w.push_back(weight);
-          op.a.axis.push_back(static_cast<std::uint8_t>(a));
-        } else {
-          rhs += weight * field.phi(j);  // a Dirichlet neighbour
-          op.dirichlet.push_back({row, a, s == 0 ? 1 : -1, weight});
+  double b_sq = 0.0;
+  for (int z = 0; z < dims.z() && row < n; ++z) {
+    for (int y = 0; y < dims.y(); ++y) {
+      const std::size_t line = (static_cast<std::size_t>(z) * dims.y() + y) * dims.x();
+      for (int x = 0; x < dims.x(); ++x) {
+        const std::size_t i = line + x;
+        if (index[i] < 0) continue;
+        const map::CellIndex c(x, y, z);
+        op.cell[row] = i;
+        op.coord[row] = c;
+        ((x + y + z) % 2 == 0 ? op.red : op.black).push_back(row);
+        double d = 0.0;
+        double rhs = 0.0;
+        for (int a = 0; a < axes; ++a) {
+          // Side 0 is +axis, side 1 -axis (map::kFaceNeighbours' order).
+          const bool inside[2] = {c[a] + 1 < dims[a], c[a] > 0};
+          const std::size_t j[2] = {i + stride[a], i - stride[a]};
+          const bool has[2] = {inside[0] && in_domain(roles[j[0]]),
+                               inside[1] && in_domain(roles[j[1]])};
+          if (!has[0] && !has[1]) continue;  // both missing: the axis drops out
+          // Eq. (9): with one neighbour missing, the present one stands for both.
+          const double weight = (has[0] && has[1]) ? 1.0 : 2.0;
+          for (int s = 0; s < 2; ++s) {
+            if (!has[s]) continue;
+            if (index[j[s]] >= 0) {
+              op.a.col.push_back(index[j[s]]);
+              op.a.w.push_back(weight);
+              op.a.axis.push_back(static_cast<std::uint8_t>(a));
+            } else {
+              rhs += weight * phi[j[s]];  // a Dirichlet neighbour
+              op.dirichlet.push_back({row, a, s == 0 ? 1 : -1, weight});
+            }
+          }
+          d += 2.0;
         }
+        // A domain cell always has a domain neighbour (it was reached by the flood).
+        assert(d > 0.0);
+        op.a.diag[row] = d;
+        op.a.inv_diag[row] = 1.0 / d;
+        op.rhs[row] = rhs;
+        b_sq += rhs * rhs;
+        ++row;
+        op.a.ptr[row] = static_cast<int>(op.a.col.size());
       }
-      d += 2.0;
     }
-    // A domain cell always has a domain neighbour (it was reached by the flood).
-    assert(d > 0.0);
-    op.a.diag[row] = d;
-    op.a.inv_diag[row] = 1.0 / d;
-    op.b[row] = rhs;
-    ++row;
-    op.a.ptr[row] = static_cast<int>(op.a.col.size());
   }
-  op.b_norm = op.b.norm();
-  return op;
+  op.b_norm = std::sqrt(b_sq);
 }
 
 Eigen::VectorXd gather(const DomainOperator& op, const HarmonicField& field) {
   Eigen::VectorXd x(op.a.n);
-  for (int i = 0; i < op.a.n; ++i) x[i] = field.phi(op.cell[i]);
+  gather(op, field, x);
   return x;
 }
 
-void scatter(const DomainOperator& op, const Eigen::VectorXd& x, HarmonicField& field) {
+void gather(const DomainOperator& op, const HarmonicField& field, Vec x) {
+  for (int i = 0; i < op.a.n; ++i) x[i] = field.phi(op.cell[i]);
+}
+
+void scatter(const DomainOperator& op, CVec x, HarmonicField& field) {
   for (int i = 0; i < op.a.n; ++i) field.set_phi(op.cell[i], x[i]);
 }
 
-double residual(const Csr& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x,
-                Eigen::VectorXd& r, bool parallel) {
-  r.resize(a.n);
+double residual(const Csr& a, CVec b, CVec x, Vec r, bool parallel) {
+  assert(r.size() >= a.n);
   double sq = 0.0;
   const int* ptr = a.ptr.data();
   const int* col = a.col.data();
@@ -99,8 +131,8 @@ double residual(const Csr& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x
   return std::sqrt(sq);
 }
 
-void apply(const Csr& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
-  y.resize(a.n);
+void apply(const Csr& a, CVec x, Vec y) {
+  assert(y.size() >= a.n);
   const int* ptr = a.ptr.data();
   const int* col = a.col.data();
   const double* w = a.w.data();
@@ -120,7 +152,7 @@ inline double relative_change(double now, double before) {
 }
 }  // namespace
 
-double gauss_seidel_sweep(const Csr& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+double gauss_seidel_sweep(const Csr& a, CVec b, Vec x) {
   // The paper's update (Section IV-C): each cell becomes its stencil average, Eq. (8)/(9),
   // using the values already updated this sweep (lexicographic order, x fastest).
   double change = 0.0;
@@ -137,8 +169,8 @@ double gauss_seidel_sweep(const Csr& a, const Eigen::VectorXd& b, Eigen::VectorX
   return change;
 }
 
-double relax_rows(const Csr& a, const std::vector<int>& rows, const Eigen::VectorXd& b,
-                  Eigen::VectorXd& x, double omega, bool track_change) {
+double relax_rows(const Csr& a, const std::vector<int>& rows, CVec b, Vec x, double omega,
+                  bool track_change) {
   const int* ptr = a.ptr.data();
   const int* col = a.col.data();
   const double* w = a.w.data();
@@ -174,7 +206,7 @@ double relax_rows(const Csr& a, const std::vector<int>& rows, const Eigen::Vecto
   return change;
 }
 
-double max_relative_change(const Eigen::VectorXd& x, const Eigen::VectorXd& previous) {
+double max_relative_change(CVec x, CVec previous) {
   double change = 0.0;
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     change = std::max(change, relative_change(x[i], previous[i]));

@@ -39,10 +39,32 @@ struct DirichletLink {
   double w;
 };
 
+/// A vector argument the kernels read (a whole Eigen::VectorXd, a Map of a std::vector or
+/// the head of a longer buffer, all without a copy) and one they write.
+using CVec = Eigen::Ref<const Eigen::VectorXd>;
+using Vec = Eigen::Ref<Eigen::VectorXd>;
+
+/// A work vector whose storage only grows: view(n) is its first n entries. A solve on a
+/// slightly bigger map then reuses the pages an earlier solve touched instead of faulting in
+/// fresh ones (a first touch costs about 10-20 us per 4 KiB page on this project's VMs,
+/// more than the sweep that fills it). view() keeps the contents when it does not grow.
+class Buffer {
+ public:
+  Eigen::VectorBlock<Eigen::VectorXd> view(Eigen::Index n) {
+    if (v_.size() < n) v_.resize(n + n / 8 + 64);  // slack for the next, bigger map
+    return v_.head(n);
+  }
+  std::size_t bytes() const { return static_cast<std::size_t>(v_.size()) * sizeof(double); }
+
+ private:
+  Eigen::VectorXd v_;
+};
+
 struct DomainOperator {
   Csr a;
   std::vector<DirichletLink> dirichlet;  ///< by row
-  Eigen::VectorXd b;
+  std::vector<double> rhs;               ///< b (a std::vector: rebuilt in place, see Buffer)
+  Eigen::Map<const Eigen::VectorXd> b() const { return {rhs.data(), a.n}; }
   std::vector<std::size_t> cell;       ///< field linear index of each unknown (lexicographic)
   std::vector<Eigen::Vector3i> coord;  ///< cell index of each unknown
   std::vector<int> red, black;         ///< unknowns by parity of x + y + z
@@ -51,30 +73,33 @@ struct DomainOperator {
 
 /// Assembles the system of a field's roles and Dirichlet values.
 DomainOperator build_operator(const HarmonicField& field);
+/// The same into op, reusing its arrays' capacity (and index's, a scratch array of one int
+/// per field cell).
+void build_operator(const HarmonicField& field, DomainOperator& op, std::vector<int>& index);
 
 /// Copies interior phi into x (in unknown order) and back.
 Eigen::VectorXd gather(const DomainOperator& op, const HarmonicField& field);
-void scatter(const DomainOperator& op, const Eigen::VectorXd& x, HarmonicField& field);
+void gather(const DomainOperator& op, const HarmonicField& field, Vec x);
+void scatter(const DomainOperator& op, CVec x, HarmonicField& field);
 
-/// r = b - A x; returns ||r||_2. Parallel (OpenMP) for large n unless told otherwise (the
-/// serial Gauss-Seidel baseline keeps its checks serial too).
-double residual(const Csr& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x,
-                Eigen::VectorXd& r, bool parallel = true);
-/// y = A x.
-void apply(const Csr& a, const Eigen::VectorXd& x, Eigen::VectorXd& y);
+/// r = b - A x (r has a.n entries); returns ||r||_2. Parallel (OpenMP) for large n unless
+/// told otherwise (the serial Gauss-Seidel baseline keeps its checks serial too).
+double residual(const Csr& a, CVec b, CVec x, Vec r, bool parallel = true);
+/// y = A x (y has a.n entries).
+void apply(const Csr& a, CVec x, Vec y);
 
 /// One lexicographic Gauss-Seidel sweep; returns the Eq. (10) max relative change (infinite
 /// if a zero value changed).
-double gauss_seidel_sweep(const Csr& a, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+double gauss_seidel_sweep(const Csr& a, CVec b, Vec x);
 
 /// Relaxes the rows listed (one colour of a red-black ordering: no two are coupled, so the
 /// loop runs in parallel) with factor omega; returns the Eq. (10) max relative change of
 /// these rows when track_change is set (0 otherwise).
-double relax_rows(const Csr& a, const std::vector<int>& rows, const Eigen::VectorXd& b,
-                  Eigen::VectorXd& x, double omega, bool track_change);
+double relax_rows(const Csr& a, const std::vector<int>& rows, CVec b, Vec x, double omega,
+                  bool track_change);
 
 /// Eq. (10) between two iterates: max_i |x_i - y_i| / |y_i|.
-double max_relative_change(const Eigen::VectorXd& x, const Eigen::VectorXd& previous);
+double max_relative_change(CVec x, CVec previous);
 
 /// Threshold below which loops stay serial (OpenMP start-up would cost more than the loop).
 inline constexpr int kParallelMinRows = 16384;

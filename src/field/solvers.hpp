@@ -6,6 +6,7 @@
 #include <string>
 
 #include "field/operator.hpp"
+#include "field/workspace.hpp"
 #include "harmex/field/solve_summary.hpp"
 #include "harmex/field/solver_params.hpp"
 
@@ -47,14 +48,15 @@ class ResidualSchedule {
 };
 
 /// Each improves x in place; initial_rel is ||b - A x|| / ||b|| of the x passed in (computed
-/// by the caller, counted as the solver's first residual check). run_multigrid also takes
-/// that residual r0 = b - A x.
+/// by the caller, counted as the solver's first residual check), r holds that residual
+/// b - A x on entry and is scratch afterwards. Work memory comes from ws (x and r may be
+/// views of ws.x and ws.r; the solvers use neither buffer directly).
 SolverRun run_gauss_seidel(const DomainOperator& op, const SolverParams& params, double initial_rel,
-                           Eigen::VectorXd& x);
-SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double initial_rel,
-                  Eigen::VectorXd& x);
+                           Vec x, Vec r, WorkspaceData& ws);
+SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double initial_rel, Vec x,
+                  Vec r, WorkspaceData& ws);
 SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, double initial_rel,
-                        const Eigen::VectorXd& r0, Eigen::VectorXd& x);
+                        Vec x, Vec r, WorkspaceData& ws);
 
 /// The relaxation factor chosen for sor when params.sor_omega is 0.
 double auto_sor_omega(const DomainOperator& op, bool two_d);

@@ -48,8 +48,8 @@ double auto_sor_omega(const DomainOperator& op, bool /*two_d*/) {
   return 2.0 / (1.0 + std::sin(pi / (2.0 * longest + 1.0)));
 }
 
-SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double initial_rel,
-                  Eigen::VectorXd& x) {
+SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double initial_rel, Vec x,
+                  Vec r, WorkspaceData& /*ws*/) {
   SolverRun run;
   const int max_it = default_max_iterations(params);
   const double sweep_entries = op.a.entries();
@@ -60,12 +60,12 @@ SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double i
   }
   const bool by_change = params.effective_stop_rule() == StopRule::kMaxRelativeChange;
   ResidualSchedule schedule(params.tolerance);
-  Eigen::VectorXd r;
   int next_check = 0;
   double best = std::numeric_limits<double>::infinity();
   while (true) {
     if (!by_change && (run.iterations == next_check || run.iterations == max_it)) {
-      const double rel = run.iterations == 0 ? initial_rel : residual(op.a, op.b, x, r) / op.b_norm;
+      const double rel =
+          run.iterations == 0 ? initial_rel : residual(op.a, op.b(), x, r) / op.b_norm;
       run.entries += sweep_entries;
       run.check_entries += sweep_entries;
       if (!std::isfinite(rel) || rel > 1e6 * std::max(best, 1.0)) {
@@ -83,8 +83,8 @@ SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double i
       next_check = std::min(schedule.record(run.iterations, rel), max_it);
     }
     if (by_change && run.iterations == max_it) break;
-    const double c1 = relax_rows(op.a, op.red, op.b, x, run.omega, true);
-    const double c2 = relax_rows(op.a, op.black, op.b, x, run.omega, true);
+    const double c1 = relax_rows(op.a, op.red, op.b(), x, run.omega, true);
+    const double c2 = relax_rows(op.a, op.black, op.b(), x, run.omega, true);
     run.last_change = std::max(c1, c2);
     run.final_rel = std::numeric_limits<double>::quiet_NaN();  // x moved on
     ++run.iterations;

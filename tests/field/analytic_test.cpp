@@ -131,7 +131,7 @@ TEST(Analytic, NeumannWallsGiveThePapersMirroredStencil) {
   for (int k = op.a.ptr[rc]; k < op.a.ptr[rc + 1]; ++k) EXPECT_DOUBLE_EQ(op.a.w[k], 2.0);
   // A row next to the source: the source's weight moved to the right-hand side.
   const int r1 = row_of(CellIndex(1, 0, 0));
-  EXPECT_DOUBLE_EQ(op.b[r1], 1.0);
+  EXPECT_DOUBLE_EQ(op.b()[r1], 1.0);
   // In 3D the stencil has 6 neighbours (Eq. (8)).
   HarmonicField f3({3, 3, 3}, Eigen::Vector3d::Zero(), 1.0);
   for (std::size_t i = 0; i < f3.size(); ++i) f3.set(f3.unlinear(i), CellRole::kInterior, 0.1 * i);

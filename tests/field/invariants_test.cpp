@@ -49,7 +49,7 @@ Eigen::VectorXd direct_solution(const HarmonicField& problem) {
   Eigen::SparseMatrix<double> a(op.a.n, op.a.n);
   a.setFromTriplets(t.begin(), t.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(a);
-  return lu.solve(op.b);
+  return lu.solve(op.b());
 }
 
 TEST(Invariants, DiscreteMaximumPrincipleHolds) {

@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <optional>
+#include <utility>
+#include <vector>
+
 #include "field/multigrid.hpp"
 #include "field/operator.hpp"
 #include "field/worlds.hpp"
@@ -121,8 +125,8 @@ TEST(Solve, ReportedResidualIsTheTrueResidualOfTheReturnedField) {
         GTEST_SKIP() << "the random world has nothing to solve";
       }
       const detail::DomainOperator op = detail::build_operator(f);
-      Eigen::VectorXd r;
-      const double rel = detail::residual(op.a, op.b, detail::gather(op, f), r) / op.b_norm;
+      Eigen::VectorXd r(op.a.n);
+      const double rel = detail::residual(op.a, op.b(), detail::gather(op, f), r) / op.b_norm;
       EXPECT_NEAR(s.relative_residual, rel, 1e-12 * std::max(1.0, rel)) << to_string(t);
     }
   }
@@ -323,26 +327,149 @@ TEST(Multigrid, HierarchyMapsEveryUnknownAndKeepsConstantsInTheNullSpace) {
 TEST(Multigrid, PaperRoomMeetsTheTargetWithinAFixedBudget) {
   const DenseGrid g = testing::paper_room();
   HarmonicField f;
-  SolverParams p;
-  const SolveSummary s = solve_harmonic(g, testing::paper_room_sensor(), p, f);
-  ASSERT_TRUE(s.converged()) << s.message;
-  EXPECT_EQ(s.interior_cells, 19108u);
-  EXPECT_LE(s.iterations, 8);
-  EXPECT_LE(s.work_units, 70.0);
-  EXPECT_GT(s.setup_work_units, 1.0);
-  EXPECT_LE(s.setup_work_units, 8.0);
-  EXPECT_GE(s.levels, 4);
-  p.multigrid.krylov = Krylov::kNone;
-  p.multigrid.switch_to_krylov_above = 1.0;
+  SolverParams p;  // the default: V-cycles, GMRES only if a cycle stops contracting
   const SolveSummary v = solve_harmonic(g, testing::paper_room_sensor(), p, f);
   ASSERT_TRUE(v.converged()) << v.message;
-  EXPECT_LE(v.iterations, 9);
-  EXPECT_LE(v.work_units, 50.0);
+  EXPECT_EQ(v.interior_cells, 19108u);
+  EXPECT_LE(v.iterations, 8);
+  EXPECT_LE(v.work_units, 45.0);
+  EXPECT_GT(v.setup_work_units, 1.0);
+  EXPECT_LE(v.setup_work_units, 8.0);
+  EXPECT_GE(v.levels, 4);
+  EXPECT_EQ(v.message.find("GMRES"), std::string::npos) << v.message;  // no hand-over here
+  p.multigrid.krylov = Krylov::kGmres;
+  const SolveSummary s = solve_harmonic(g, testing::paper_room_sensor(), p, f);
+  ASSERT_TRUE(s.converged()) << s.message;
+  EXPECT_LE(s.iterations, 8);
+  EXPECT_LE(s.work_units, 70.0);
   const HarmonicField problem = make_exploration_problem(g, testing::paper_room_sensor());
   const detail::DomainOperator op = detail::build_operator(problem);
   double setup = 0.0;
   const detail::Multigrid mg(op, MultigridParams{}, setup);
   EXPECT_LE(mg.level_a(1).n, op.a.n / 5);
+}
+
+// A workspace only lends memory: one reused across grids of other sizes (bigger, then
+// smaller, then a 2D one, so its arrays hold stale values of every kind), every solver, warm
+// starts and both Krylov choices returns bit for bit what a fresh solve returns.
+TEST(Workspace, ReuseAcrossGridsIsBitIdenticalToAFreshSolve) {
+  struct Case {
+    DenseGrid grid;
+    std::optional<CellIndex> sensor;
+  };
+  std::vector<Case> cases;
+  for (const auto& [seed, dims] :
+       std::vector<std::pair<int, Eigen::Vector3i>>{{11, {16, 14, 10}},
+                                                    {12, {30, 26, 14}},
+                                                    {13, {12, 9, 7}},
+                                                    {14, {40, 33, 1}},
+                                                    {15, {22, 20, 12}}}) {
+    DenseGrid g = testing::random_world(seed, dims);
+    const auto sensor = testing::random_free_cell(g, seed);
+    cases.push_back({std::move(g), sensor});
+  }
+  cases.push_back({testing::paper_room(), testing::paper_room_sensor()});
+  SolverWorkspace ws;
+  HarmonicField reused;    // also reused: solve_harmonic rebuilds it in place
+  HarmonicField previous;  // the last case's field: a warm start from another grid
+  int solved = 0;
+  for (int round = 0; round < 2; ++round) {
+    for (const Case& c : cases) {
+      if (!c.sensor) continue;
+      const bool big = c.grid.size() > 100000;  // the stationary solvers only on small grids
+      for (const SolverType t :
+           {SolverType::kMultigrid, SolverType::kGaussSeidel, SolverType::kSor}) {
+        for (const Krylov k : {Krylov::kGmres, Krylov::kNone}) {
+          if (t != SolverType::kMultigrid && (k == Krylov::kNone || big)) continue;
+          SolverParams p;
+          p.type = t;
+          p.stop_rule = StopRule::kRelativeResidual;
+          p.multigrid.krylov = k;
+          HarmonicField fresh;
+          const SolveSummary a = solve_harmonic(c.grid, *c.sensor, p, fresh);
+          // The warm start: the previous case's field (another grid) in the second round.
+          const HarmonicField* warm = round == 1 && !previous.empty() ? &previous : nullptr;
+          HarmonicField fresh_warm;
+          SolveSummary aw;
+          if (warm) aw = solve_harmonic(c.grid, *c.sensor, p, fresh_warm, warm);
+          const SolveSummary b = solve_harmonic(c.grid, *c.sensor, p, reused, nullptr, &ws);
+          ASSERT_EQ(a.status, b.status);
+          EXPECT_EQ(a.iterations, b.iterations);
+          EXPECT_EQ(a.work_units, b.work_units);
+          EXPECT_EQ(a.relative_residual, b.relative_residual);
+          ASSERT_EQ(fresh.size(), reused.size());
+          EXPECT_TRUE(fresh.values() == reused.values()) << to_string(t);
+          EXPECT_TRUE(fresh.roles() == reused.roles());
+          if (warm) {
+            HarmonicField reused_warm;
+            const SolveSummary bw = solve_harmonic(c.grid, *c.sensor, p, reused_warm, warm, &ws);
+            EXPECT_EQ(aw.iterations, bw.iterations);
+            EXPECT_TRUE(fresh_warm.values() == reused_warm.values());
+          }
+          if (a.converged()) ++solved;
+        }
+      }
+      previous = reused;
+    }
+  }
+  EXPECT_GE(solved, 20);
+  EXPECT_GT(ws.reserved_bytes(), 0u);
+  // Moved, the memory goes along; the moved-from workspace still solves (from fresh memory).
+  const std::size_t held = ws.reserved_bytes();
+  SolverWorkspace taken = std::move(ws);
+  EXPECT_EQ(taken.reserved_bytes(), held);
+  const Case& room = cases.back();
+  HarmonicField a, b;
+  const SolveSummary sa = solve_harmonic(room.grid, *room.sensor, SolverParams{}, a, nullptr, &ws);
+  const SolveSummary sb =
+      solve_harmonic(room.grid, *room.sensor, SolverParams{}, b, nullptr, &taken);
+  EXPECT_EQ(sa.work_units, sb.work_units);
+  EXPECT_TRUE(a.values() == b.values());
+  taken.release();
+  EXPECT_LT(taken.reserved_bytes(), 4096u);
+}
+
+// After the sensor moved, the old field is off by O(1) next to the old and the new source
+// cell; multigrid relaxes those two neighbourhoods first, so the warm start beats the cold
+// one. A warm field worse than zero (here the solution tripled, same sensor) is dropped: the
+// solve starts from zero, reports 1 and costs what a cold one does.
+TEST(Solve, MultigridWarmStartAfterAMoveBeatsColdAndABadOneFallsBackToZero) {
+  const DenseGrid g = testing::paper_room();
+  const CellIndex sensor = testing::paper_room_sensor();
+  const auto moved = testing::free_cell_near(g, g.center(sensor) + Eigen::Vector3d(1.0, 0.0, 0.0));
+  ASSERT_TRUE(moved);
+  HarmonicField before;
+  ASSERT_TRUE(solve_harmonic(g, sensor, SolverParams{}, before).converged());
+  HarmonicField cold_field, warm_field;
+  const SolveSummary cold = solve_harmonic(g, *moved, SolverParams{}, cold_field);
+  const SolveSummary warm = solve_harmonic(g, *moved, SolverParams{}, warm_field, &before);
+  ASSERT_TRUE(cold.converged());
+  ASSERT_TRUE(warm.converged());
+  EXPECT_LT(warm.initial_relative_residual, 0.2);
+  EXPECT_LT(warm.work_units, cold.work_units);
+  // The same solution either way (both to 1e-6).
+  double diff = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    diff = std::max(diff, std::abs(warm_field.phi(i) - cold_field.phi(i)));
+  }
+  EXPECT_LT(diff, 1e-4);
+
+  HarmonicField tripled = before;
+  for (std::size_t i = 0; i < tripled.size(); ++i) tripled.set_phi(i, 3.0 * tripled.phi(i));
+  HarmonicField again;
+  const SolveSummary same_cold = solve_harmonic(g, sensor, SolverParams{}, cold_field);
+  const SolveSummary bad = solve_harmonic(g, sensor, SolverParams{}, again, &tripled);
+  ASSERT_TRUE(bad.converged());
+  EXPECT_EQ(bad.initial_relative_residual, 1.0);
+  EXPECT_EQ(bad.iterations, same_cold.iterations);
+  EXPECT_DOUBLE_EQ(bad.work_units, same_cold.work_units);
+  // Gauss-Seidel keeps a warm field whatever its residual: its smooth part saves sweeps.
+  SolverParams gs;
+  gs.type = SolverType::kGaussSeidel;
+  gs.stop_rule = StopRule::kRelativeResidual;
+  gs.tolerance = 1e-3;
+  HarmonicField gs_field;
+  EXPECT_GT(solve_harmonic(g, sensor, gs, gs_field, &tripled).initial_relative_residual, 1.0);
 }
 
 TEST(Solve, RealMapSolvesToTheResidualTarget) {

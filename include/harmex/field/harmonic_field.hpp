@@ -38,6 +38,10 @@ class HarmonicField {
   /// The same geometry as a grid (cells all kUnknown, phi 0).
   explicit HarmonicField(const map::DenseGrid& grid);
 
+  /// Takes grid's geometry with every cell kUnknown and phi 0, reusing this field's memory
+  /// (a planner re-solving at every scan keeps its arrays instead of faulting in new ones).
+  void reset(const map::DenseGrid& grid);
+
   const Eigen::Vector3i& dims() const { return dims_; }
   const Eigen::Vector3d& origin_m() const { return origin_m_; }
   double cell_m() const { return cell_m_; }
@@ -69,6 +73,7 @@ class HarmonicField {
   double phi(std::size_t i) const { return phi_[i]; }
   void set(const map::CellIndex& c, CellRole role, double phi = 0.0);
   void set_phi(std::size_t i, double phi) { phi_[i] = phi; }
+  void set_role(std::size_t i, CellRole role) { roles_[i] = role; }
   const std::vector<double>& values() const { return phi_; }
   const std::vector<CellRole>& roles() const { return roles_; }
   std::size_t count(CellRole role) const;

@@ -14,6 +14,7 @@
 #include "harmex/field/harmonic_field.hpp"
 #include "harmex/field/solve_summary.hpp"
 #include "harmex/field/solver_params.hpp"
+#include "harmex/field/solver_workspace.hpp"
 #include "harmex/map/dense_grid.hpp"
 
 namespace harmex::field {
@@ -33,16 +34,20 @@ HarmonicField make_exploration_problem(const map::DenseGrid& grid, const map::Ce
 
 /// Solves the Dirichlet-Neumann problem a field describes: interior cells are unknowns,
 /// frontier and source cells keep their phi, walls mirror (Eq. (9)). Interior phi is
-/// overwritten with the solution (started from 0, or from warm_start when given).
+/// overwritten with the solution (started from 0, or from warm_start when given). With a
+/// workspace, its memory is reused (see solver_workspace.hpp); the result is the same.
 SolveSummary solve_dirichlet(HarmonicField& field, const SolverParams& params,
-                             const HarmonicField* warm_start = nullptr);
+                             const HarmonicField* warm_start = nullptr,
+                             SolverWorkspace* workspace = nullptr);
 
 /// The exploration solve: make_exploration_problem + solve_dirichlet. If the sensor cell is a
 /// frontier, or no frontier is reachable, returns that status without solving (out holds
 /// the roles; phi is 1 on the domain for kNoFrontier). Throws InvalidArgument for a bad
-/// sensor cell or bad params.
+/// sensor cell or bad params. out's arrays are reused when it already holds a field; with
+/// a workspace, so is the solver's memory (the result is the same either way).
 SolveSummary solve_harmonic(const map::DenseGrid& grid, const map::CellIndex& sensor,
                             const SolverParams& params, HarmonicField& out,
-                            const HarmonicField* warm_start = nullptr);
+                            const HarmonicField* warm_start = nullptr,
+                            SolverWorkspace* workspace = nullptr);
 
 }  // namespace harmex::field

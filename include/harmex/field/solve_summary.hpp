@@ -45,6 +45,8 @@ struct SolveSummary {
 
   /// True relative residual ||b - A phi|| / ||b|| of the returned field (0 when b = 0).
   double relative_residual = std::numeric_limits<double>::quiet_NaN();
+  /// ... and of the field the solver started from (multigrid drops a warm start whose
+  /// residual exceeds the zero field's, 1, and reports 1).
   double initial_relative_residual = std::numeric_limits<double>::quiet_NaN();
   /// The paper's Eq. (10), max_i |phi_i^k - phi_i^(k-1)| / |phi_i^(k-1)| over interior cells:
   /// for gauss-seidel that of its last sweep (its stop statistic); for sor and multigrid that

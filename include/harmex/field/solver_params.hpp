@@ -34,8 +34,13 @@ const char* to_string(StopRule rule);
 /// (a wall-side cell weighs its one neighbour twice, Eq. (9)), so conjugate gradients do not
 /// apply; GMRES and BiCGStab, with the V-cycle as right preconditioner, do.
 enum class Krylov {
-  kNone,      ///< V-cycles alone, switching to GMRES if a cycle stops contracting
-  kGmres,     ///< restarted GMRES, one V-cycle per iteration (the default)
+  /// V-cycles alone, switching to GMRES if a cycle stops contracting (the default): measured
+  /// on the test worlds (random worlds, 1-cell combs, the winding corridor, the 51^3 room,
+  /// geb079 at coarsening 1 and 2) it took fewer work units than GMRES on every one, 10-35 %
+  /// fewer (GMRES pays an extra product and the orthogonalisation per cycle), and on the
+  /// combs and corridor the switch hands the slow modes to GMRES after a few cycles.
+  kNone,
+  kGmres,     ///< restarted GMRES, one V-cycle per iteration
   kBiCGStab,  ///< Eigen's BiCGStab, two V-cycles per iteration (GMRES after a breakdown)
 };
 
@@ -54,7 +59,7 @@ struct MultigridParams {
   int coarsest_max_cells = 64;
   /// Linear (rather than piecewise-constant) interpolation of the coarse correction.
   bool linear_interpolation = true;
-  Krylov krylov = Krylov::kGmres;
+  Krylov krylov = Krylov::kNone;
   int gmres_restart = 20;  ///< Krylov vectors kept before GMRES restarts
   /// With krylov = kNone: a V-cycle that reduces the residual by less than this factor hands
   /// the rest of the solve to GMRES (robustness on awkward maps); 1 disables the switch.
