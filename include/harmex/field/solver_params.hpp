@@ -46,8 +46,12 @@ enum class Krylov {
 
 /// The multigrid cycle (see src/field/multigrid.hpp for the construction).
 struct MultigridParams {
-  int pre_smoothing = 1;   ///< red-black Gauss-Seidel sweeps before the coarse correction
-  int post_smoothing = 1;  ///< ... and after it
+  int pre_smoothing = 1;  ///< red-black Gauss-Seidel sweeps before the coarse correction
+  /// ... and after it. V(1,2) rather than V(1,1): measured with V-cycles alone to 1e-6, it
+  /// took fewer work units on the combs, the corridor, 6 of 8 random worlds and geb079 (60
+  /// against 63, 9 cycles against 12, about 10 % less time), more on the room (47 against
+  /// 43, the same time).
+  int post_smoothing = 2;
   /// Relaxation factor of the red-black smoother (1: Gauss-Seidel). Red-black Gauss-Seidel
   /// smooths the 3D 7-point stencil poorly (about 0.45 per sweep); over-relaxing helps:
   /// measured per V(1,1) cycle, 0.26 -> 0.20 on the room and 0.50 -> 0.45 on geb079 going
