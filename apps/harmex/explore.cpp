@@ -195,6 +195,17 @@ int run_explore(const ExploreOptions& o) {
     std::cout << "  " << std::left << std::setw(28) << "vo frames (failed)"
               << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
               << "\n";
+    // Why frames failed, and how often tracking was restarted after a loss (the pose
+    // across such a gap is the odometry's, see vo_stereo_source.hpp).
+    std::string why;
+    for (std::size_t k = 0; k < v.failed_by_status.size(); ++k) {
+      if (v.failed_by_status[k] == 0) continue;
+      if (!why.empty()) why += ", ";
+      why += std::to_string(v.failed_by_status[k]) + " " +
+             sense::to_string(static_cast<sense::VoStatus>(k));
+    }
+    std::cout << "  " << std::left << std::setw(28) << "vo failures" << (why.empty() ? "none" : why)
+              << "\n";
   }
 
   if (o.report) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -35,6 +36,14 @@ void VoStereoParams::validate() const {
     throw InvalidArgument("vo.pass_spacing_deg: expected a positive number, got " +
                           num(pass_spacing_deg));
   }
+  if (!(std::isfinite(odometry_translation_noise) && odometry_translation_noise >= 0.0)) {
+    throw InvalidArgument("vo.odometry_translation_noise: expected a number >= 0, got " +
+                          num(odometry_translation_noise));
+  }
+  if (!(std::isfinite(odometry_rotation_noise) && odometry_rotation_noise >= 0.0)) {
+    throw InvalidArgument("vo.odometry_rotation_noise: expected a number >= 0, got " +
+                          num(odometry_rotation_noise));
+  }
   if (!(std::isfinite(frame_interval_s) && frame_interval_s > 0.0)) {
     throw InvalidArgument("vo.frame_interval_s: expected a positive number, got " +
                           num(frame_interval_s));
@@ -45,19 +54,45 @@ VoStereoSource::VoStereoSource(sim::StereoCamera& camera, int depth_width, int d
                                double max_range_m, const VoStereoParams& params)
     : depth_(camera, depth_width, depth_height, max_range_m, params.depth),
       params_(params),
-      vo_((params.validate(), depth_.rig()), params.vo) {}
+      vo_((params.validate(), depth_.rig()), params.vo),
+      odometry_rng_(params.odometry_seed) {}
 
 sense::VoFrameResult VoStereoSource::track(const sim::GreyImage& left, const sim::GreyImage& right,
                                            const Eigen::Isometry3d& T_world_camera_true) {
   if (!started_) {
     // The estimate's world is the true world: the VO starts at the true start pose.
     vo_.set_initial_pose(T_world_camera_true);
+    last_true_ = T_world_camera_true;  // no motion before the first frame
     started_ = true;
   }
   time_s_ += params_.frame_interval_s;
-  sense::VoFrameResult r = vo_.track(as_mat(left), as_mat(right), time_s_);
+  std::optional<Eigen::Isometry3d> odometry;
+  if (params_.odometry) {
+    // The true motion since the last frame (odometry), with noise relative to the step.
+    const Eigen::Isometry3d delta = last_true_.inverse() * T_world_camera_true;
+    const Eigen::AngleAxisd turn(delta.linear());
+    std::normal_distribution<double> unit(0.0, 1.0);
+    Eigen::Vector3d dt, dr;
+    for (int i = 0; i < 3; ++i) dt(i) = unit(odometry_rng_);
+    for (int i = 0; i < 3; ++i) dr(i) = unit(odometry_rng_);
+    dt *= params_.odometry_translation_noise * delta.translation().norm();
+    dr *= params_.odometry_rotation_noise * std::abs(turn.angle());
+    Eigen::Isometry3d noisy = delta;
+    noisy.translation() += dt;
+    if (dr.norm() > 0.0) {
+      noisy.linear() =
+          delta.linear() * Eigen::AngleAxisd(dr.norm(), dr.normalized()).toRotationMatrix();
+    }
+    odometry = noisy;
+  }
+  last_true_ = T_world_camera_true;
+  sense::VoFrameResult r = vo_.track(as_mat(left), as_mat(right), time_s_, odometry);
   ++stats_.frames;
-  if (!sense::is_tracked(r.status)) ++stats_.failed_frames;
+  if (!sense::is_tracked(r.status)) {
+    ++stats_.failed_frames;
+    ++stats_.failed_by_status.at(static_cast<std::size_t>(r.status));
+    if (r.status == sense::VoStatus::kRestarted) ++stats_.restarts;
+  }
   stats_.last_status = r.status;
   stats_.last_message = r.message;
   return r;

@@ -11,6 +11,7 @@
 #include <opencv2/core/hal/hal.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -202,6 +203,11 @@ void VoParams::validate() const {
   if (!finite_pos(outlier_px)) fail("outlier_px must be positive");
   if (ba_max_iterations < 1) fail("ba_max_iterations must be >= 1");
   if (motion_max_iterations < 1) fail("motion_max_iterations must be >= 1");
+  if (restart_after_failures < 1) fail("restart_after_failures must be >= 1");
+  if (!finite_pos(odometry_max_error_m)) fail("odometry_max_error_m must be positive");
+  if (!(odometry_max_error_deg > 0.0 && odometry_max_error_deg <= 180.0)) {
+    fail("odometry_max_error_deg must be in (0, 180]");
+  }
 }
 
 const char* to_string(VoStatus status) {
@@ -218,6 +224,8 @@ const char* to_string(VoStatus status) {
       return "ransac failed";
     case VoStatus::kImplausibleJump:
       return "implausible jump";
+    case VoStatus::kRestarted:
+      return "restarted";
   }
   return "unknown";
 }
@@ -231,6 +239,9 @@ struct StereoVisualOdometry::State {
   double last_timestamp_s = -std::numeric_limits<double>::infinity();
   bool have_timestamp = false;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  // The last estimate moved by the odometry given since: the pose itself after a tracked
+  // frame, and where the camera is believed to be while tracking is lost.
+  Eigen::Isometry3d predicted = Eigen::Isometry3d::Identity();
   bool initialized = false;
   int failures = 0;
   std::deque<Keyframe> window;
@@ -243,6 +254,7 @@ struct StereoVisualOdometry::State {
   void drop_oldest_keyframe();
   void window_bundle_adjustment();
   void forget(const Eigen::Isometry3d& pose_now);
+  void restart(const FrameFeatures& frame, const Eigen::Isometry3d& T_world_camera);
 };
 
 FrameFeatures StereoVisualOdometry::State::extract(const cv::Mat& left,
@@ -461,6 +473,17 @@ void StereoVisualOdometry::State::forget(const Eigen::Isometry3d& pose_now) {
   have_timestamp = false;
   size = cv::Size();
   pose = pose_now;
+  predicted = pose_now;
+}
+
+void StereoVisualOdometry::State::restart(const FrameFeatures& frame,
+                                          const Eigen::Isometry3d& T_world_camera) {
+  window.clear();
+  landmarks.clear();
+  add_keyframe(frame, T_world_camera, {});
+  pose = T_world_camera;
+  predicted = T_world_camera;
+  failures = 0;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -487,6 +510,7 @@ void StereoVisualOdometry::set_initial_pose(const Eigen::Isometry3d& T_world_cam
 void StereoVisualOdometry::reset() { state_->forget(Eigen::Isometry3d::Identity()); }
 
 const Eigen::Isometry3d& StereoVisualOdometry::pose() const { return state_->pose; }
+const Eigen::Isometry3d& StereoVisualOdometry::predicted_pose() const { return state_->predicted; }
 bool StereoVisualOdometry::initialized() const { return state_->initialized; }
 int StereoVisualOdometry::num_keyframes() const { return static_cast<int>(state_->window.size()); }
 int StereoVisualOdometry::num_landmarks() const {
@@ -496,7 +520,8 @@ const StereoRig& StereoVisualOdometry::rig() const { return state_->rig; }
 const VoParams& StereoVisualOdometry::params() const { return state_->params; }
 
 VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
-                                          const cv::Mat& right_rectified, double timestamp_s) {
+                                          const cv::Mat& right_rectified, double timestamp_s,
+                                          const std::optional<Eigen::Isometry3d>& motion) {
   State& s = *state_;
   const VoParams& p = s.params;
   const cv::Mat left = to_grey(left_rectified, "left");
@@ -519,12 +544,21 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
   s.last_timestamp_s = timestamp_s;
   s.have_timestamp = true;
 
+  // The prediction: the last estimate, moved by the odometry given since (untouched when
+  // none is given: a camera without odometry predicts no motion).
+  if (motion) {
+    validate_pose(*motion, "vo: odometry motion");
+    s.predicted = s.predicted * *motion;
+  }
+
   VoFrameResult r;
   r.timestamp_s = timestamp_s;
   auto fail = [&](VoStatus status, const std::string& message) {
     ++s.failures;
     r.status = status;
-    r.T_world_camera = s.pose;  // held: never a pose the tracker does not believe
+    // Never a pose the tracker does not believe: the prediction (the held estimate when
+    // there is no odometry), marked untracked.
+    r.T_world_camera = s.predicted;
     r.failures_in_a_row = s.failures;
     r.message = message;
     return r;
@@ -550,12 +584,50 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
     return r;
   }
 
-  // --- Matches with the last keyframe's landmarks (descriptor, ratio test) ------------
+  // Tracking is lost (the frame has features, but they do not fit the map): after
+  // restart_after_failures untracked frames in a row the map is restarted at the prediction
+  // with this frame's features, so that the next frames can track again. The map the camera
+  // left behind may never come back into view (it drove up to a wall, turned onto a blank
+  // one): without a restart one loss would be for good. The restarted map's frame is only as
+  // good as the prediction: the error of the odometry across the gap (or, without odometry,
+  // the whole motion during it) stays in every later pose. The frame itself is not tracked.
+  auto lost = [&](VoStatus status, const std::string& message) {
+    fail(status, message);
+    if (s.failures < p.restart_after_failures) return r;
+    s.restart(frame, s.predicted);
+    r.status = VoStatus::kRestarted;
+    r.T_world_camera = s.predicted;
+    r.keyframe = true;
+    r.message = message + "; " + std::to_string(r.failures_in_a_row) +
+                " untracked frames in a row: map restarted at the predicted pose";
+    return r;
+  };
+
+  // --- Matches with the local map: every landmark of the window's keyframes ------------
+  // (described as its newest keyframe saw it). The last keyframe alone is not enough: one
+  // taken from a poor view (a wall close by) holds few landmarks, and the frames after it
+  // lose track although the keyframes before it still see the same scene.
+  std::vector<int> map_landmark;  // row -> landmark id
+  cv::Mat map_descriptors(0, kDescriptorBytes, CV_8U);
+  {
+    std::vector<char> taken;
+    const int n_ids = s.next_landmark;
+    taken.assign(static_cast<std::size_t>(n_ids), 0);
+    for (auto kf_it = s.window.rbegin(); kf_it != s.window.rend(); ++kf_it) {
+      for (std::size_t i = 0; i < kf_it->observations.size(); ++i) {
+        const int id = kf_it->observations[i].landmark;
+        if (taken[static_cast<std::size_t>(id)] || !s.landmarks.contains(id)) continue;
+        taken[static_cast<std::size_t>(id)] = 1;
+        map_landmark.push_back(id);
+        map_descriptors.push_back(kf_it->descriptors.row(static_cast<int>(i)));
+      }
+    }
+  }
   const Keyframe& kf = s.window.back();
   std::vector<std::vector<cv::DMatch>> knn;
   cv::BFMatcher matcher(cv::NORM_HAMMING);
-  matcher.knnMatch(kf.descriptors, frame.descriptors, knn, 3);
-  std::vector<int> feature_match(frame.features.size(), -1);  // -> keyframe observation
+  matcher.knnMatch(map_descriptors, frame.descriptors, knn, 3);
+  std::vector<int> feature_match(frame.features.size(), -1);  // -> landmark id
   std::vector<int> feature_distance(frame.features.size(), INT_MAX);
   for (const auto& candidates : knn) {
     if (candidates.empty()) continue;
@@ -574,7 +646,7 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
     const auto f = static_cast<std::size_t>(best.trainIdx);
     if (static_cast<int>(best.distance) < feature_distance[f]) {
       feature_distance[f] = static_cast<int>(best.distance);
-      feature_match[f] = best.queryIdx;
+      feature_match[f] = map_landmark[static_cast<std::size_t>(best.queryIdx)];
     }
   }
   std::vector<int> matched_features;
@@ -583,8 +655,8 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
   }
   r.matches = static_cast<int>(matched_features.size());
   if (r.matches < p.min_matches) {
-    return fail(VoStatus::kTooFewMatches, std::to_string(r.matches) +
-                                              " matches with the last keyframe, need " +
+    return lost(VoStatus::kTooFewMatches, std::to_string(r.matches) +
+                                              " matches with the local map, need " +
                                               std::to_string(p.min_matches));
   }
 
@@ -593,9 +665,8 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
   for (int f : matched_features) {
-    const Observation& o =
-        kf.observations[static_cast<std::size_t>(feature_match[static_cast<std::size_t>(f)])];
-    const Eigen::Vector3d pk = T_kf_world * s.landmarks.at(o.landmark).p_world;
+    const Eigen::Vector3d pk =
+        T_kf_world * s.landmarks.at(feature_match[static_cast<std::size_t>(f)]).p_world;
     object.emplace_back(pk.x(), pk.y(), pk.z());
     const cv::Point2f& uv = frame.features[static_cast<std::size_t>(f)].left;
     image.emplace_back(uv.x, uv.y);
@@ -611,17 +682,17 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
                             static_cast<float>(p.ransac_reprojection_px), p.ransac_confidence,
                             ransac_inliers, cv::SOLVEPNP_EPNP);
   } catch (const cv::Exception& e) {
-    return fail(VoStatus::kRansacFailed, std::string("solvePnPRansac: ") + e.err);
+    return lost(VoStatus::kRansacFailed, std::string("solvePnPRansac: ") + e.err);
   }
   if (!ok || static_cast<int>(ransac_inliers.size()) < p.min_inliers) {
     r.inliers = static_cast<int>(ransac_inliers.size());
-    return fail(VoStatus::kRansacFailed, "RANSAC found " + std::to_string(ransac_inliers.size()) +
+    return lost(VoStatus::kRansacFailed, "RANSAC found " + std::to_string(ransac_inliers.size()) +
                                              " inliers of " + std::to_string(r.matches) +
                                              ", need " + std::to_string(p.min_inliers));
   }
   Eigen::Isometry3d T_cw = from_cv(rvec, tvec) * T_kf_world;
   if (!T_cw.matrix().allFinite()) {
-    return fail(VoStatus::kRansacFailed, "RANSAC returned a non-finite pose");
+    return lost(VoStatus::kRansacFailed, "RANSAC returned a non-finite pose");
   }
 
   // --- Motion-only refinement of the stereo reprojection error (Huber), twice: ----------
@@ -637,9 +708,8 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
   };
   std::vector<Eigen::Vector3d> points_world(matched_features.size());
   for (std::size_t m = 0; m < matched_features.size(); ++m) {
-    const int obs = feature_match[static_cast<std::size_t>(matched_features[m])];
     points_world[m] =
-        s.landmarks.at(kf.observations[static_cast<std::size_t>(obs)].landmark).p_world;
+        s.landmarks.at(feature_match[static_cast<std::size_t>(matched_features[m])]).p_world;
   }
   int n_inliers = 0;
   for (int round = 0; round < 2; ++round) {
@@ -653,7 +723,7 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
     }
     const detail::BaSummary summary = detail::bundle_adjust(s.rig, motion_options, problem);
     if (!summary.usable) {
-      return fail(VoStatus::kRansacFailed, "motion refinement failed: " + summary.message);
+      return lost(VoStatus::kRansacFailed, "motion refinement failed: " + summary.message);
     }
     T_cw = problem.T_camera_world[0];
     n_inliers = 0;
@@ -666,25 +736,31 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
   }
   r.inliers = n_inliers;
   if (n_inliers < p.min_inliers) {
-    return fail(VoStatus::kRansacFailed, std::to_string(n_inliers) +
+    return lost(VoStatus::kRansacFailed, std::to_string(n_inliers) +
                                              " inliers after refinement, need " +
                                              std::to_string(p.min_inliers));
   }
   const Eigen::Isometry3d T_wc = T_cw.inverse();
 
-  // --- Plausibility against the last estimate -------------------------------------------
-  const Eigen::Isometry3d step = s.pose.inverse() * T_wc;
+  // --- Plausibility against the prediction ---------------------------------------------
+  const Eigen::Isometry3d step = s.predicted.inverse() * T_wc;
   const double step_m = step.translation().norm();
   const double step_deg = rotation_deg(step.linear());
-  if (step_m > p.max_translation_m || step_deg > p.max_rotation_deg) {
-    return fail(VoStatus::kImplausibleJump,
+  // With odometry the prediction is close (its noise over the frames since the last
+  // tracked one): a pose that disagrees with it by more than the odometry limits is a
+  // wrong one (a view whose features crowd into a corner, a fresh map's first frames).
+  const double limit_m = motion ? p.odometry_max_error_m : p.max_translation_m;
+  const double limit_deg = motion ? p.odometry_max_error_deg : p.max_rotation_deg;
+  if (step_m > limit_m || step_deg > limit_deg) {
+    return lost(VoStatus::kImplausibleJump,
                 "moved " + std::to_string(step_m) + " m and " + std::to_string(step_deg) +
-                    " deg since the last pose (limits " + std::to_string(p.max_translation_m) +
-                    " m, " + std::to_string(p.max_rotation_deg) + " deg)");
+                    " deg from the predicted pose (limits " + std::to_string(limit_m) + " m, " +
+                    std::to_string(limit_deg) + " deg)");
   }
 
   s.failures = 0;
   s.pose = T_wc;
+  s.predicted = T_wc;
   r.status = VoStatus::kOk;
   r.T_world_camera = T_wc;
 
@@ -699,12 +775,25 @@ VoFrameResult StereoVisualOdometry::track(const cv::Mat& left_rectified,
     for (std::size_t m = 0; m < matched_features.size(); ++m) {
       if (!inlier[m]) continue;
       const auto f = static_cast<std::size_t>(matched_features[m]);
-      landmark_of_feature[f] = kf.observations[static_cast<std::size_t>(feature_match[f])].landmark;
+      landmark_of_feature[f] = feature_match[f];
     }
     // kf refers into the window, which add_keyframe may shrink: nothing below reads it.
     s.add_keyframe(frame, T_wc, landmark_of_feature);
+    // A window whose landmarks barely constrain it (a fresh map after a restart, a view
+    // whose features crowd into a corner) can let the adjustment carry the newest keyframe
+    // away from the pose this frame's own matches gave: past half the plausibility limits
+    // the adjustment is undone and the motion-only pose kept.
+    const std::deque<Keyframe> window_before = s.window;
+    const std::map<int, Landmark> landmarks_before = s.landmarks;
     s.window_bundle_adjustment();
+    const Eigen::Isometry3d moved = T_wc.inverse() * s.window.back().T_world_camera;
+    if (moved.translation().norm() > 0.5 * limit_m ||
+        rotation_deg(moved.linear()) > 0.5 * limit_deg) {
+      s.window = window_before;
+      s.landmarks = landmarks_before;
+    }
     s.pose = s.window.back().T_world_camera;
+    s.predicted = s.pose;
     r.T_world_camera = s.pose;
     r.keyframe = true;
   }

@@ -4,10 +4,23 @@
 // at the poses the camera passes between scans (every pass_spacing_m / pass_spacing_deg),
 // initialised at the true start pose. When tracking fails (a blank view, too few matches,
 // an implausible jump) the scan says pose_valid = false and the loop does not integrate it:
-// never a silent wrong pose. The true pose only renders the images.
+// never a silent wrong pose.
+//
+// Odometry: a real robot knows how far its wheels turned. The source hands the VO the
+// motion between consecutive frames, the true pose's delta (T_previous^-1 T_current, the
+// one thing of the truth that reaches the estimate) with seeded relative noise, as
+// odometry. The VO uses it only to bridge frames it cannot track (the camera at a wall, a
+// blank view): the untracked pose, and the pose a restarted map starts at, are the last
+// estimate moved by the odometry since. Tracked poses come from the images; but what the
+// odometry got wrong across a gap stays in every pose after it, so drift accumulates over
+// gaps. Otherwise the true pose only renders the images.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
 
 #include "harmex/explore/stereo_depth_source.hpp"
 #include "harmex/sense/visual_odometry.hpp"
@@ -25,6 +38,15 @@ struct VoStereoParams {
   double pass_spacing_deg = 5.0;
   /// Time between frames handed to the VO (it needs increasing timestamps only).
   double frame_interval_s = 0.1;
+  /// Hand the VO odometry (the true motion between frames, with the noise below); false:
+  /// vision only, a lost track is restarted at the last estimate, held.
+  bool odometry = true;
+  /// Odometry noise, standard deviations relative to each step: of the translation per
+  /// axis (a fraction of the step's length) and of the rotation per axis (a fraction of
+  /// the step's angle). 2% is wheel odometry on a good floor.
+  double odometry_translation_noise = 0.02;
+  double odometry_rotation_noise = 0.02;
+  std::uint64_t odometry_seed = 0x0d0e;
 
   /// Throws InvalidArgument naming the field.
   void validate() const;
@@ -35,6 +57,9 @@ struct VoSourceStats {
   int frames = 0;         ///< pairs tracked (scans and pass-through frames)
   int failed_frames = 0;  ///< of those, not tracked
   int failed_scans = 0;   ///< scans returned with pose_valid = false
+  /// Failed frames by sense::VoStatus (indexed by its value; kOk and kInitialized stay 0).
+  std::array<int, 7> failed_by_status{};
+  int restarts = 0;  ///< of the failed frames, those that restarted the map (kRestarted)
   sense::VoStatus last_status = sense::VoStatus::kInitialized;
   std::string last_message;
 };
@@ -68,6 +93,8 @@ class VoStereoSource : public DepthSource {
   sense::StereoVisualOdometry vo_;
   bool started_ = false;
   double time_s_ = 0.0;
+  Eigen::Isometry3d last_true_ = Eigen::Isometry3d::Identity();
+  std::mt19937_64 odometry_rng_;
   sim::GreyImage left_, right_;
   VoSourceStats stats_;
 };
