@@ -24,8 +24,8 @@ PlanResult HarmonicPlanner::plan(const PlanRequest& request) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const field::HarmonicField* warm = params_.warm_start && !field_.empty() ? &field_ : nullptr;
-  plan::HarmonicPlan hp = plan::plan_harmonic_path(request.grid, request.sensor_position,
-                                                   params_.solver, params_.streamline, warm);
+  plan::HarmonicPlan hp = plan::plan_harmonic_path(
+      request.grid, request.sensor_position, params_.solver, params_.streamline, warm, &workspace_);
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   field_ = std::move(hp.field);

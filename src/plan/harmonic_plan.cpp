@@ -25,7 +25,8 @@ field::SolverParams tighten(field::SolverParams p, double factor) {
 HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_position,
                                 const field::SolverParams& solver,
                                 const StreamlineParams& streamline,
-                                const field::HarmonicField* warm_start) {
+                                const field::HarmonicField* warm_start,
+                                field::SolverWorkspace* workspace) {
   solver.validate();
   streamline.validate();
   const auto t0 = std::chrono::steady_clock::now();
@@ -40,8 +41,8 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
   field::HarmonicField warm;
   if (warm_start) warm = *warm_start;
   for (int attempt = 0; attempt <= streamline.max_tightenings; ++attempt) {
-    plan.summary =
-        field::solve_harmonic(grid, *cell, params, plan.field, warm.empty() ? nullptr : &warm);
+    plan.summary = field::solve_harmonic(grid, *cell, params, plan.field,
+                                         warm.empty() ? nullptr : &warm, workspace);
     ++plan.solves;
     plan.total_work_units += plan.summary.work_units;
     plan.voxel_updates += plan.summary.voxel_updates;

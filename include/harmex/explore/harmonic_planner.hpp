@@ -8,6 +8,7 @@
 #include "harmex/explore/planner.hpp"
 #include "harmex/field/harmonic_field.hpp"
 #include "harmex/field/solver_params.hpp"
+#include "harmex/field/solver_workspace.hpp"
 #include "harmex/plan/streamline.hpp"
 
 namespace harmex::explore {
@@ -42,6 +43,7 @@ class HarmonicPlanner : public Planner {
  private:
   HarmonicPlannerParams params_;
   field::HarmonicField field_;
+  field::SolverWorkspace workspace_;  ///< the solver's arrays, reused from plan to plan
 };
 
 }  // namespace harmex::explore

@@ -9,6 +9,7 @@
 #include "harmex/field/harmonic_field.hpp"
 #include "harmex/field/solve_summary.hpp"
 #include "harmex/field/solver_params.hpp"
+#include "harmex/field/solver_workspace.hpp"
 #include "harmex/map/dense_grid.hpp"
 #include "harmex/plan/streamline.hpp"
 
@@ -29,10 +30,12 @@ struct HarmonicPlan {
 /// sensor cell is a frontier, the streamline is just the start point with reached_frontier
 /// and the view toward the unknown neighbours; with no frontier, its status is kNoFrontier.
 /// Throws InvalidArgument for a sensor outside the grid, in an occupied or unknown cell, or
-/// bad params. warm_start may be the previous plan's field (any grid geometry).
+/// bad params. warm_start may be the previous plan's field (any grid geometry). A workspace
+/// kept by the caller across plans saves the solver's allocations (same result).
 HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_position,
                                 const field::SolverParams& solver,
                                 const StreamlineParams& streamline = {},
-                                const field::HarmonicField* warm_start = nullptr);
+                                const field::HarmonicField* warm_start = nullptr,
+                                field::SolverWorkspace* workspace = nullptr);
 
 }  // namespace harmex::plan
