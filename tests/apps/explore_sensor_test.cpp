@@ -42,6 +42,23 @@ TEST(ExploreSensor, StereoRunsTheTinyRoom) {
   EXPECT_GT(m.value("explored_surface_fraction", 0.0), 0.05) << m.dump();
 }
 
+TEST(ExploreSensor, StereoOnABlankWallEndsSayingWhatItCouldNotClear) {
+  // The far wall has no texture: stereo gives no depth there (never false depth), the
+  // frontier before it cannot be cleared, and the run must end by giving it up, not loop.
+  const auto dir = out_dir("blank");
+  const CliRun r =
+      harmex("explore --world " + std::string(HARMEX_SOURCE_DIR) +
+             "/tests/data/blank_wall_room.yaml --sensor stereo --quiet --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = metrics(dir);
+  EXPECT_EQ(m.value("termination", ""), "unreachable_frontiers") << m.dump();
+  EXPECT_GT(m.value("unreachable_frontier_cells", 0), 0) << m.dump();
+  EXPECT_NE(m.value("termination_message", "").find("given up"), std::string::npos) << m.dump();
+  // The rest of the room is explored; only the blank wall's side stays unknown.
+  EXPECT_GT(m.value("explored_surface_fraction", 0.0), 0.8) << m.dump();
+  EXPECT_LT(m.value("explored_surface_fraction", 1.0), 0.99) << m.dump();
+}
+
 TEST(ExploreSensor, VoReportsTrajectoryError) {
   const auto dir = out_dir("vo");
   const CliRun r = harmex("explore --world " + kTinyRoom +
