@@ -115,6 +115,13 @@ class Follower {
     return Eigen::Vector3d(d / n);
   }
 
+  // p in cell units of the field, and the cell it lies in.
+  Eigen::Vector3d grid_units(const Eigen::Vector3d& p) const { return (p - f_.origin_m()) / h_; }
+  static CellIndex floor_cell(const Eigen::Vector3d& u) {
+    return {static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+            static_cast<int>(std::floor(u.z()))};
+  }
+
   // The mirrored stencil (Eq. (9)) reflects the field about the centre plane of every cell
   // beside a wall, so the continuous streamline of the discrete field never crosses that
   // plane (the normal gradient vanishes on it). A step that overshoots into the half cell
@@ -122,9 +129,8 @@ class Follower {
   // where the path then slides along the wall as the field does, instead of creeping along
   // the wall face into the edges and corners of the free space.
   Eigen::Vector3d onto_mirror_planes(const Eigen::Vector3d& p) const {
-    Eigen::Vector3d u = (p - f_.origin_m()) / h_;
-    const CellIndex c(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
-                      static_cast<int>(std::floor(u.z())));
+    Eigen::Vector3d u = grid_units(p);
+    const CellIndex c = floor_cell(u);
     for (int a = 0; a < (f_.is_2d() ? 2 : 3); ++a) {
       const double frac = u[a] - c[a];
       if ((frac > 0.5 && f_.role(c + map::kFaceNeighbours[2 * a]) == CellRole::kWall) ||
@@ -142,9 +148,8 @@ class Follower {
   // is left along the planes (a stagnation point).
   std::optional<Eigen::Vector3d> along_mirror_planes(const Eigen::Vector3d& p,
                                                      Eigen::Vector3d d) const {
-    const Eigen::Vector3d u = (p - f_.origin_m()) / h_;
-    const CellIndex c(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
-                      static_cast<int>(std::floor(u.z())));
+    const Eigen::Vector3d u = grid_units(p);
+    const CellIndex c = floor_cell(u);
     bool changed = false;
     for (int a = 0; a < (f_.is_2d() ? 2 : 3); ++a) {
       const double frac = u[a] - c[a];
