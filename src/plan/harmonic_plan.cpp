@@ -38,11 +38,12 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
   }
   HarmonicPlan plan;
   field::SolverParams params = solver;
-  field::HarmonicField warm;
-  if (warm_start) warm = *warm_start;
+  // The caller's field warm-starts the first solve as it is (no copy on the per-scan path);
+  // only a tightened re-solve needs a copy, of the field it is about to overwrite.
+  const field::HarmonicField* warm = warm_start && !warm_start->empty() ? warm_start : nullptr;
+  field::HarmonicField retry_start;
   for (int attempt = 0; attempt <= streamline.max_tightenings; ++attempt) {
-    plan.summary = field::solve_harmonic(grid, *cell, params, plan.field,
-                                         warm.empty() ? nullptr : &warm, workspace);
+    plan.summary = field::solve_harmonic(grid, *cell, params, plan.field, warm, workspace);
     ++plan.solves;
     plan.total_work_units += plan.summary.work_units;
     plan.voxel_updates += plan.summary.voxel_updates;
@@ -75,7 +76,8 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
     plan.total_fallbacks += plan.streamline.fallbacks;
     if (plan.streamline.reached_frontier || attempt == streamline.max_tightenings) break;
     params = tighten(params, streamline.tighten_factor);
-    warm = plan.field;
+    retry_start = plan.field;
+    warm = &retry_start;
   }
   plan.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;
