@@ -75,7 +75,7 @@ std::string progress_line(const explore::ExplorationResult& r, double elapsed_s)
 void print_summary(std::ostream& os, const io::RunInfo& info, const explore::ExplorationResult& r,
                    const std::string& out) {
   auto row = [&](const std::string& k, const std::string& v) {
-    os << "  " << std::left << std::setw(28) << k << v << "\n";
+    os << "  " << std::left << std::setw(28) << k << " " << v << "\n";
   };
   std::ostringstream f;
   auto num = [&](double v, int p) {
@@ -98,6 +98,7 @@ void print_summary(std::ostream& os, const io::RunInfo& info, const explore::Exp
     row("trajectory error (ATE)", num(r.ate_m, 3) + " m");
     row("drift", num(r.drift_percent, 2) + " % of the path");
     row("scans without a pose", std::to_string(r.pose_failures));
+    row("plans from a relocated start", std::to_string(r.relocations));
   }
   row("time (sense/integrate/grid/solve/plan)",
       num(r.time_s.sense, 2) + " / " + num(r.time_s.integrate, 2) + " / " + num(r.time_s.grid, 2) +

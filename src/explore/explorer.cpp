@@ -80,6 +80,38 @@ bool path_is_free(const map::DenseGrid& grid, const std::vector<Eigen::Vector3d>
   return true;
 }
 
+// The centre of the free cell nearest to p within radius_m, p itself if its own cell is
+// free, nothing if there is none (a blank first scan knows no free cell at all).
+std::optional<Eigen::Vector3d> nearest_free_point(const map::DenseGrid& grid,
+                                                  const Eigen::Vector3d& p, double radius_m) {
+  const auto cell = grid.cell_of(p);
+  if (cell && grid.state(*cell) == map::CellState::kFree) return p;
+  if (radius_m <= 0.0) return std::nullopt;
+  // The cell p falls in, or the nearest cell of the grid if p is outside it.
+  const Eigen::Vector3d g = (p - grid.origin_m()) / grid.cell_m();
+  const map::CellIndex c(std::clamp(static_cast<int>(std::floor(g.x())), 0, grid.nx() - 1),
+                         std::clamp(static_cast<int>(std::floor(g.y())), 0, grid.ny() - 1),
+                         std::clamp(static_cast<int>(std::floor(g.z())), 0, grid.nz() - 1));
+  const int r = static_cast<int>(std::ceil(radius_m / grid.cell_m()));
+  const int rz = grid.is_2d() ? 0 : r;
+  std::optional<Eigen::Vector3d> best;
+  double best_d2 = radius_m * radius_m;
+  for (int dz = -rz; dz <= rz; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const map::CellIndex m = c + map::CellIndex(dx, dy, dz);
+        if (!grid.contains(m) || grid.state(m) != map::CellState::kFree) continue;
+        Eigen::Vector3d q = grid.center(m);
+        if (grid.is_2d()) q.z() = p.z();
+        const double d2 = (q - p).squaredNorm();
+        if (d2 <= best_d2) {  // ties: the last in scan order, deterministically
+          best_d2 = d2;
+          best = q;
+        }
+      }
+  return best;
+}
+
 // Frontier cells 6-connected (4 in 2D) to `seed` through frontier cells, within radius_m.
 std::vector<map::CellIndex> connected_frontier(const map::DenseGrid& grid,
                                                const map::CellIndex& seed, double radius_m) {
@@ -163,6 +195,9 @@ void ExplorerParams::validate() const {
   }
   if (max_arrivals_per_target < 1) {
     throw InvalidArgument("explorer: max_arrivals_per_target must be at least 1");
+  }
+  if (!(std::isfinite(relocate_radius_m) && relocate_radius_m >= 0.0)) {
+    throw InvalidArgument("explorer: relocate_radius_m must be >= 0");
   }
   if (snapshot_every < 0) throw InvalidArgument("explorer: snapshot_every must be >= 0");
 }
@@ -304,6 +339,18 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
     // cleared (e.g. no camera pose can see past them) are walled off, never looped on.
     t0 = Clock::now();
     map::DenseGrid grid = planning_grid(r.map, params_, here, walled_off);
+    // Where planning starts: the believed camera position, unless pose drift has put it in
+    // a wall or in unknown space of its own map, where no streamline or search can start;
+    // then the nearest free cell within relocate_radius_m (the map is in the estimate's
+    // frame, so that is where the camera most probably is). Never with true poses, whose
+    // camera cell is always free: the rays start there.
+    const Eigen::Vector3d believed = here;
+    if (const auto free_point = nearest_free_point(grid, here, params_.relocate_radius_m);
+        free_point && *free_point != here) {
+      here = *free_point;
+      ++r.relocations;
+      grid = planning_grid(r.map, params_, here, walled_off);
+    }
     bool walled_more = false;
     for (auto& [cell_linear, n] : arrivals) {
       if (n < params_.max_arrivals_per_target) continue;
@@ -352,7 +399,7 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
       r.trace.push_back(row);
       r.ate_m = std::sqrt(squared_error_sum / r.scans);
       r.drift_percent =
-          r.path_length_m > 0.0 ? 100.0 * (here - position).norm() / r.path_length_m : 0.0;
+          r.path_length_m > 0.0 ? 100.0 * (believed - position).norm() / r.path_length_m : 0.0;
       r.time_s.total = seconds_since(t_start);
       if (progress) progress(r);
     };
@@ -430,10 +477,13 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
 
     // Move along the path to the next scan pose: the planned path is in the estimated frame,
     // the true camera makes the same motion.
-    const WalkResult w = walk(course->path, params_.scan_spacing_m);
+    // A relocated start is first reached from where the camera is believed to be.
+    std::vector<Eigen::Vector3d> route = course->path;
+    if (believed != here) route.insert(route.begin(), believed);
+    const WalkResult w = walk(route, params_.scan_spacing_m);
     const std::size_t move_begin = r.path.size() - 1;  // the scan pose the move starts from
     Eigen::Vector3d prev = position;
-    Eigen::Vector3d prev_est = here;
+    Eigen::Vector3d prev_est = believed;
     for (std::size_t i = 0; i < w.visited.size(); ++i) {
       Eigen::Vector3d p = to_true * w.visited[i];
       if (params_.mode_2d) p.z() = start_position.z();

@@ -105,6 +105,7 @@ nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResul
           {"ate_m", r.ate_m},
           {"drift_percent", r.drift_percent},
           {"pose_failures", r.pose_failures},
+          {"relocations", r.relocations},
           {"resolution_m", info.resolution_m},
           {"bounds", {{"min", vec3(info.bounds.min())}, {"max", vec3(info.bounds.max())}}},
           {"time_s",

@@ -252,12 +252,68 @@ TEST(Explorer, IntegratesAtTheEstimatedPoseAndHandsOverTheMotionInSmallSteps) {
   }
 }
 
+// A source that, at its second scan only, believes the camera is inside the partition wall
+// in front of the start (a pose jump of a tracker) and so integrates nothing there.
+class JumpIntoWallSource : public DepthSource {
+ public:
+  explicit JumpIntoWallSource(DepthSource& inner) : inner_(inner) {}
+  PinholeIntrinsics intrinsics() const override { return inner_.intrinsics(); }
+  double max_range_m() const override { return inner_.max_range_m(); }
+  Scan capture(const Eigen::Isometry3d& T) override {
+    Scan scan = inner_.capture(T);
+    if (++captures_ == 2) {
+      scan.T_world_camera.translation() = Eigen::Vector3d(2.1, 1.0, 1.1);  // x 2.0-2.2: wall
+      scan.depth = DepthImage(scan.depth.width, scan.depth.height);        // all invalid
+    }
+    return scan;
+  }
+
+ private:
+  DepthSource& inner_;
+  int captures_ = 0;
+};
+
+TEST(Explorer, AnEstimateInsideAWallPlansFromTheNearestFreeCell) {
+  const sim::WorldSpec spec = small_world();
+  {
+    // Without relocation the second plan has no free cell to start from.
+    Rig rig(spec);
+    rig.params.relocate_radius_m = 0.0;
+    JumpIntoWallSource jumpy(rig.source);
+    auto planner = make_planner("harmonic", config_for(spec));
+    const ExplorationResult r =
+        Explorer(rig.params, jumpy, *planner, rig.probe()).run(spec.start.position, 0.0, 0.0);
+    EXPECT_EQ(r.termination, Termination::kUnreachableFrontiers);
+    EXPECT_EQ(r.scans, 2);
+    EXPECT_EQ(r.relocations, 0);
+  }
+  Rig rig(spec);
+  JumpIntoWallSource jumpy(rig.source);
+  auto planner = make_planner("harmonic", config_for(spec));
+  const ExplorationResult r =
+      Explorer(rig.params, jumpy, *planner, rig.probe()).run(spec.start.position, 0.0, 0.0);
+  EXPECT_EQ(r.termination, Termination::kComplete) << r.message;
+  EXPECT_EQ(r.relocations, 1);
+  EXPECT_GE(r.explored_surface_fraction, 0.99);
+  // The second scan's believed position is the wall point; the move from it starts there.
+  ASSERT_GE(r.path.size(), 3u);
+  int scan_index = 0;
+  for (const auto& p : r.path) {
+    if (p.scan && ++scan_index == 2) {
+      EXPECT_NEAR((p.estimated_position - Eigen::Vector3d(2.1, 1.0, 1.1)).norm(), 0.0, 1e-12);
+    }
+  }
+}
+
 TEST(Explorer, BadParametersAreErrors) {
   const sim::WorldSpec spec = small_world();
   Rig rig(spec);
   auto planner = make_planner("harmonic", config_for(spec));
   ExplorerParams bad = rig.params;
   bad.scan_spacing_m = 0.0;
+  EXPECT_THROW(Explorer(bad, rig.source, *planner), InvalidArgument);
+  bad = rig.params;
+  bad.relocate_radius_m = -1.0;
   EXPECT_THROW(Explorer(bad, rig.source, *planner), InvalidArgument);
   bad = rig.params;
   bad.max_scans = 0;

@@ -65,6 +65,9 @@ struct ExplorerParams {
                                     ///< given up (marked unreachable)
   double give_up_radius_m = 1.0;    ///< giving up a target gives up the frontier cells
                                     ///< connected to it within this distance
+  double relocate_radius_m = 0.6;   ///< an estimated pose that drifted into a wall or unknown
+                                    ///< cell of the map plans from the nearest free cell
+                                    ///< within this distance (0: never)
   int snapshot_every = 0;           ///< keep a field snapshot every K scans (0: none)
   void validate() const;
 };
@@ -141,6 +144,8 @@ struct ExplorationResult {
   double ate_m = 0.0;
   double drift_percent = 0.0;
   int pose_failures = 0;
+  /// Plans started from the nearest free cell because the estimated pose was not in one.
+  int relocations = 0;
   StageTimes time_s;
   std::vector<PathPose> path;
   std::vector<TraceRow> trace;
