@@ -194,7 +194,7 @@ int run_explore(const ExploreOptions& o) {
   if (!o.quiet && vo_source != nullptr) {
     const explore::VoSourceStats& v = vo_source->stats();
     std::cout << "  " << std::left << std::setw(28) << "vo frames (failed)"
-              << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
+              << " " << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
               << "\n";
     // Why frames failed, and how often tracking was restarted after a loss (the pose
     // across such a gap is the odometry's, see vo_stereo_source.hpp).
@@ -205,8 +205,8 @@ int run_explore(const ExploreOptions& o) {
       why += std::to_string(v.failed_by_status[k]) + " " +
              sense::to_string(static_cast<sense::VoStatus>(k));
     }
-    std::cout << "  " << std::left << std::setw(28) << "vo failures" << (why.empty() ? "none" : why)
-              << "\n";
+    std::cout << "  " << std::left << std::setw(28) << "vo failures"
+              << " " << (why.empty() ? "none" : why) << "\n";
   }
 
   if (o.report) {
