@@ -106,7 +106,14 @@ void Multigrid::build(const DomainOperator& op, const MultigridParams& params,
     lev.x.view(lev.a->n);
     lev.b.view(lev.a->n);
   }
-  for (int l = 0; l < levels_in_use_; ++l) levels_[l].r.view(levels_[l].a->n);
+  for (int l = 0; l < levels_in_use_; ++l) {
+    Level& lev = levels_[l];
+    lev.r.view(lev.a->n);
+    double e = 0.0;
+    for (int i : *lev.red) e += 1.0 + (lev.a->ptr[i + 1] - lev.a->ptr[i]);
+    lev.red_entries = e;
+    setup_entries += static_cast<double>(lev.red->size());
+  }
 
   // The coarsest level: a dense or sparse LU when small enough, else many sweeps.
   const Csr& c = *levels_[levels_in_use_ - 1].a;
@@ -443,6 +450,22 @@ void Multigrid::smooth(const Level& l, CVec b, Vec x, int sweeps, double& entrie
   entries += sweeps * l.a->entries();
 }
 
+double Multigrid::smooth_residual(const Level& l, CVec b, Vec x, int sweeps, Vec r,
+                                  double& entries) const {
+  if (sweeps == 0) {
+    entries += l.a->entries();
+    const double norm = residual(*l.a, b, x, r);
+    return norm * norm;
+  }
+  smooth(l, b, x, sweeps - 1, entries);
+  relax_rows(*l.a, *l.red, b, x, params_.smoother_omega, false);
+  double sq = relax_rows_residual(*l.a, *l.black, b, x, params_.smoother_omega, r);
+  sq += residual_rows(*l.a, *l.red, b, x, r);
+  // The sweep, the black rows' residual stored, the red rows' residual pass.
+  entries += l.a->entries() + static_cast<double>(l.black->size()) + l.red_entries;
+  return sq;
+}
+
 void Multigrid::restrict_to(int l, CVec r) const {
   const Level& f = levels_[l];
   const int nc = levels_[l + 1].a->n;
@@ -495,34 +518,37 @@ void Multigrid::vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) c
     return;
   }
   const int n = lev.a->n;
-  smooth(lev, b, x, params_.pre_smoothing, entries);
-  residual(*lev.a, b, x, lev.r.view(n));
-  entries += lev.a->entries();
+  smooth_residual(lev, b, x, params_.pre_smoothing, lev.r.view(n), entries);
   restrict_to(l, lev.r.view(n));
   entries += n;
   const Level& next = levels_[l + 1];
-  vcycle(l + 1, next.b.view(next.a->n), next.x.view(next.a->n), true, entries);
+  // W-cycles below level 1 only (see MultigridParams::cycle_index); the coarsest is exact.
+  const int visits = l >= 1 && l + 2 < levels() ? params_.cycle_index : 1;
+  for (int v = 0; v < visits; ++v) {
+    vcycle(l + 1, next.b.view(next.a->n), next.x.view(next.a->n), v == 0, entries);
+  }
   prolong_add(l, x, entries);
   smooth(lev, b, x, params_.post_smoothing, entries);
 }
 
-void Multigrid::correct(CVec b, CVec r, Vec x, double& entries) const {
+double Multigrid::correct(CVec b, Vec r, Vec x, double& entries) const {
   const Level& top = levels_[0];
+  const int sweeps = params_.pre_smoothing + params_.post_smoothing;
   if (levels() == 1) {
     // A single level: the direct solve of a small problem (or plain smoothing).
     if (lu_ || dense_lu_) {
       coarsest_solve(b, x, entries);
-    } else {
-      smooth(top, b, x, params_.pre_smoothing + params_.post_smoothing, entries);
+      entries += top.a->entries();
+      return residual(*top.a, b, x, r);
     }
-    return;
+    return std::sqrt(smooth_residual(top, b, x, sweeps, r, entries));
   }
   restrict_to(0, r);
   entries += top.a->n;
   const Level& next = levels_[1];
   vcycle(1, next.b.view(next.a->n), next.x.view(next.a->n), true, entries);
   prolong_add(0, x, entries);
-  smooth(top, b, x, params_.pre_smoothing + params_.post_smoothing, entries);
+  return std::sqrt(smooth_residual(top, b, x, sweeps, r, entries));
 }
 
 void Multigrid::precondition(CVec b, Vec x, double& entries) const {

@@ -86,8 +86,10 @@ class Multigrid {
 
   /// One cycle on the finest level whose residual r = b - A x the caller has just computed:
   /// coarse correction from r, then pre + post smoothing sweeps (the top-level V(0, pre+post)
-  /// lets the caller's convergence check reuse the residual). Adds entries touched.
-  void correct(CVec b, CVec r, Vec x, double& entries) const;
+  /// lets the caller's convergence check reuse the residual). Leaves the new x's residual in
+  /// r and returns its norm (the last half-sweep gives half of it for free, see
+  /// smooth_residual). Adds entries touched.
+  double correct(CVec b, Vec r, Vec x, double& entries) const;
   /// One V(pre, post) cycle from a zero guess: x ~ A^-1 b (the Krylov preconditioner).
   void precondition(CVec b, Vec x, double& entries) const;
 
@@ -98,7 +100,8 @@ class Multigrid {
     // The finest level points into the operator for its colours and coordinates, and has
     // no centroid (its coordinates) or cell count (1) arrays: fresh memory is not free.
     const std::vector<int>*red = nullptr, *black = nullptr;  // the two colours (parity)
-    const std::vector<Eigen::Vector3i>* coord = nullptr;     // level coordinates
+    double red_entries = 0.0;  // stencil entries of the red rows (their residual pass)
+    const std::vector<Eigen::Vector3i>* coord = nullptr;  // level coordinates
     std::vector<int> own_red, own_black;
     std::vector<Eigen::Vector3i> own_coord;
     Eigen::Vector3i dims{1, 1, 1};          // bounds of coord
@@ -130,6 +133,10 @@ class Multigrid {
 
   void coarsen(Level& fine, Level& coarse, double& setup_entries);
   void smooth(const Level& l, CVec b, Vec x, int sweeps, double& entries) const;
+  /// smooth(), then r = b - A x; returns ||r||^2. The last black half-sweep yields the black
+  /// rows' residual as it updates them, so only the red rows need a residual pass: half a
+  /// sweep instead of one.
+  double smooth_residual(const Level& l, CVec b, Vec x, int sweeps, Vec r, double& entries) const;
   void restrict_to(int l, CVec r) const;
   void prolong_add(int l, Vec x, double& entries) const;
   void vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) const;

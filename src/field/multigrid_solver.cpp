@@ -273,11 +273,10 @@ SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, do
   auto previous = ws.previous.view(op.a.n);
   while (!use_krylov && rel > tol && run.iterations < max_it) {
     previous = x;  // restored if the cycle breaks down
-    mg.correct(op.b(), r, x, run.entries);
-    ++run.iterations;
     const double before = rel;
-    rel = residual(op.a, op.b(), x, r) / op.b_norm;
-    run.entries += op.a.entries() + op.a.n;  // the residual and the copy
+    rel = mg.correct(op.b(), r, x, run.entries) / op.b_norm;
+    ++run.iterations;
+    run.entries += op.a.n;  // the copy (correct() counted the residual)
     if (!std::isfinite(rel)) {
       x = previous;
       run.final_rel = std::numeric_limits<double>::quiet_NaN();

@@ -206,6 +206,44 @@ double relax_rows(const Csr& a, const std::vector<int>& rows, CVec b, Vec x, dou
   return change;
 }
 
+double relax_rows_residual(const Csr& a, const std::vector<int>& rows, CVec b, Vec x, double omega,
+                           Vec r) {
+  const int* ptr = a.ptr.data();
+  const int* col = a.col.data();
+  const double* w = a.w.data();
+  const int m = static_cast<int>(rows.size());
+  double sq = 0.0;
+#pragma omp parallel for reduction(+ : sq) schedule(static) if (m >= kParallelMinRows)
+  for (int q = 0; q < m; ++q) {
+    const int i = rows[q];
+    double s = b[i];
+    for (int k = ptr[i]; k < ptr[i + 1]; ++k) s += w[k] * x[col[k]];
+    const double before = s - a.diag[i] * x[i];  // the residual before the update
+    x[i] += omega * before * a.inv_diag[i];
+    const double after = (1.0 - omega) * before;
+    r[i] = after;
+    sq += after * after;
+  }
+  return sq;
+}
+
+double residual_rows(const Csr& a, const std::vector<int>& rows, CVec b, CVec x, Vec r) {
+  const int* ptr = a.ptr.data();
+  const int* col = a.col.data();
+  const double* w = a.w.data();
+  const int m = static_cast<int>(rows.size());
+  double sq = 0.0;
+#pragma omp parallel for reduction(+ : sq) schedule(static) if (m >= kParallelMinRows)
+  for (int q = 0; q < m; ++q) {
+    const int i = rows[q];
+    double s = b[i] - a.diag[i] * x[i];
+    for (int k = ptr[i]; k < ptr[i + 1]; ++k) s += w[k] * x[col[k]];
+    r[i] = s;
+    sq += s * s;
+  }
+  return sq;
+}
+
 double max_relative_change(CVec x, CVec previous) {
   double change = 0.0;
   for (Eigen::Index i = 0; i < x.size(); ++i) {

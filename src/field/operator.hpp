@@ -98,6 +98,15 @@ double gauss_seidel_sweep(const Csr& a, CVec b, Vec x);
 double relax_rows(const Csr& a, const std::vector<int>& rows, CVec b, Vec x, double omega,
                   bool track_change);
 
+/// relax_rows without change tracking that also leaves, in r, the residual b - A x of the
+/// rows it relaxed (x as it returns); returns the sum of its squares. Free: the stencil sum
+/// s that the update reads gives it, r_i = s - d_i x_i' = (1 - omega) (s - d_i x_i). It
+/// stays valid only while the rows' neighbours (the other colour) keep their values.
+double relax_rows_residual(const Csr& a, const std::vector<int>& rows, CVec b, Vec x, double omega,
+                           Vec r);
+/// r_i = (b - A x)_i for the rows listed; returns the sum of their squares.
+double residual_rows(const Csr& a, const std::vector<int>& rows, CVec b, CVec x, Vec r);
+
 /// Eq. (10) between two iterates: max_i |x_i - y_i| / |y_i|.
 double max_relative_change(CVec x, CVec previous);
 

@@ -72,6 +72,10 @@ void MultigridParams::validate() const {
     throw InvalidArgument("multigrid.smoother_omega must be in (0, 2), got " +
                           std::to_string(smoother_omega));
   }
+  if (cycle_index < 1 || cycle_index > 2) {
+    throw InvalidArgument("multigrid.cycle_index must be 1 (V) or 2 (W), got " +
+                          std::to_string(cycle_index));
+  }
   if (max_levels < 1 || max_levels > 64) {
     throw InvalidArgument("multigrid.max_levels must be in 1..64, got " +
                           std::to_string(max_levels));

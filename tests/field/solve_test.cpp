@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -347,6 +348,67 @@ TEST(Multigrid, PaperRoomMeetsTheTargetWithinAFixedBudget) {
   double setup = 0.0;
   const detail::Multigrid mg(op, MultigridParams{}, setup);
   EXPECT_LE(mg.level_a(1).n, op.a.n / 5);
+}
+
+// The cycle hands back the residual of its new iterate, half of it from the last
+// half-sweep (the black rows) and half from a pass over the red rows: it must be b - A x
+// itself, not an estimate, since the stop test and the reported residual are this value.
+// Checked cycle by cycle on a random world and a 2D one, V- and W-cycles.
+TEST(Multigrid, CycleReturnsTheTrueResidualOfItsIterate) {
+  for (const Eigen::Vector3i dims : {Eigen::Vector3i(30, 26, 18), Eigen::Vector3i(60, 50, 1)}) {
+    const DenseGrid g = testing::random_world(21, dims);
+    const auto s = testing::random_free_cell(g, 4);
+    ASSERT_TRUE(s);
+    const HarmonicField problem = make_exploration_problem(g, *s);
+    const detail::DomainOperator op = detail::build_operator(problem);
+    ASSERT_GT(op.a.n, 1000);
+    for (const int gamma : {1, 2}) {
+      MultigridParams mp;
+      mp.cycle_index = gamma;
+      mp.coarsest_max_cells = 8;  // several levels
+      double entries = 0.0;
+      const detail::Multigrid mg(op, mp, entries);
+      ASSERT_GE(mg.levels(), 3);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(op.a.n);
+      Eigen::VectorXd r = op.b();
+      Eigen::VectorXd check(op.a.n);
+      double before = r.norm();
+      for (int cycle = 0; cycle < 6; ++cycle) {
+        const double norm = mg.correct(op.b(), r, x, entries);
+        const double truth = detail::residual(op.a, op.b(), x, check);
+        EXPECT_NEAR(norm, truth, 1e-12 * op.b_norm) << "cycle " << cycle;
+        EXPECT_LT((r - check).lpNorm<Eigen::Infinity>(), 1e-13 * op.b_norm);
+        EXPECT_LT(norm, 0.5 * before) << "cycle " << cycle << " gamma " << gamma;
+        before = norm;
+      }
+    }
+  }
+}
+
+// W-cycles (the default) and V-cycles reach the same field as a tight reference, and on the
+// paper's room a W-cycle contracts the residual at least 0.15 per cycle on average.
+TEST(Multigrid, WAndVCyclesReachTheSameFieldAsATightReference) {
+  const DenseGrid g = testing::paper_room();
+  SolverParams ref_params;
+  ref_params.tolerance = 1e-11;
+  HarmonicField ref;
+  ASSERT_TRUE(solve_harmonic(g, testing::paper_room_sensor(), ref_params, ref).converged());
+  for (const int gamma : {1, 2}) {
+    SolverParams p;
+    p.multigrid.cycle_index = gamma;
+    p.tolerance = 1e-8;
+    HarmonicField f;
+    const SolveSummary s = solve_harmonic(g, testing::paper_room_sensor(), p, f);
+    ASSERT_TRUE(s.converged()) << s.message;
+    EXPECT_EQ(s.message.find("GMRES"), std::string::npos) << s.message;
+    double diff = 0.0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      diff = std::max(diff, std::abs(f.phi(i) - ref.phi(i)));
+    EXPECT_LT(diff, 1e-6) << "gamma " << gamma;
+    if (gamma == 2) {
+      EXPECT_LE(std::pow(s.relative_residual, 1.0 / s.iterations), 0.15);
+    }
+  }
 }
 
 // A workspace only lends memory: one reused across grids of other sizes (bigger, then

@@ -57,6 +57,10 @@ struct MultigridParams {
   /// measured per V(1,1) cycle, 0.26 -> 0.20 on the room and 0.50 -> 0.45 on geb079 going
   /// from 1.2 to 1.3.
   double smoother_omega = 1.3;
+  /// Visits of level l + 1 per coarse correction of level l, for l >= 1: 1 a V-cycle, 2 a
+  /// W-cycle below level 1 (level 1 is visited once per cycle: a second visit there costs
+  /// about a sixth of a sweep more per cycle).
+  int cycle_index = 1;
   int max_levels = 40;  ///< including the finest
   /// Coarsen until a level has at most this many unknowns (solved by dense LU, whose n^3 / 3
   /// factorisation is part of the setup: small keeps it a fraction of a fine sweep).
