@@ -39,8 +39,10 @@
 // Gauss-Seidel (over-relaxed, see MultigridParams). Coarsest level: dense or sparse LU.
 //
 // Measured (bench/solvers.cpp): a V(1,1) cycle contracts about 0.22 on the 51^3 room and
-// 0.45 on geb079 (0.32 and 0.54 with smoother_omega 1.1), the default V(1,2) 0.12 and 0.20
-// on average over a solve to 1e-6; levels shrink 5-7x each.
+// 0.45 on geb079 (0.32 and 0.54 with smoother_omega 1.1), V(1,2) 0.12 and 0.20 on average
+// over a solve to 1e-6, the default (1,2) cycle, W below level 1, 0.09 and 0.17; levels
+// shrink 5-7x each. On geb079 the rate after the first cycles stays near 0.3 (0.35 with
+// V-cycles), even with W at every level 0.2: slow modes in dead-end pockets.
 #pragma once
 
 #include <Eigen/Core>

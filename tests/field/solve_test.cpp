@@ -322,7 +322,7 @@ TEST(Multigrid, HierarchyMapsEveryUnknownAndKeepsConstantsInTheNullSpace) {
 }
 
 // A deterministic budget on the paper's room (19,108 unknowns): open space coarsens about
-// 6:1 per level, and the default solve (V(1,2) cycles alone) meets 1e-6 within a bound
+// 6:1 per level, and the default solve ((1,2) W-cycles alone) meets 1e-6 within a bound
 // on cycles and work units, setup included; GMRES within its own. (The old pairwise
 // hierarchy needed 9 iterations and 95 units, 18 of them setup, here.)
 TEST(Multigrid, PaperRoomMeetsTheTargetWithinAFixedBudget) {
@@ -332,8 +332,8 @@ TEST(Multigrid, PaperRoomMeetsTheTargetWithinAFixedBudget) {
   const SolveSummary v = solve_harmonic(g, testing::paper_room_sensor(), p, f);
   ASSERT_TRUE(v.converged()) << v.message;
   EXPECT_EQ(v.interior_cells, 19108u);
-  EXPECT_LE(v.iterations, 7);
-  EXPECT_LE(v.work_units, 48.0);
+  EXPECT_LE(v.iterations, 6);
+  EXPECT_LE(v.work_units, 40.0);
   EXPECT_GT(v.setup_work_units, 1.0);
   EXPECT_LE(v.setup_work_units, 8.0);
   EXPECT_GE(v.levels, 4);

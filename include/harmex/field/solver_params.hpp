@@ -58,9 +58,12 @@ struct MultigridParams {
   /// from 1.2 to 1.3.
   double smoother_omega = 1.3;
   /// Visits of level l + 1 per coarse correction of level l, for l >= 1: 1 a V-cycle, 2 a
-  /// W-cycle below level 1 (level 1 is visited once per cycle: a second visit there costs
-  /// about a sixth of a sweep more per cycle).
-  int cycle_index = 1;
+  /// W-cycle below level 1. Level 1 is visited once per cycle: a second visit there costs
+  /// about a sixth of a sweep more per cycle, which measured no faster (room 44 units against
+  /// 39, geb079 49 against 53). W below level 1, measured to 1e-6: room 6 cycles and 39
+  /// units against 7 and 43, geb079 8 and 53 against 9 and 56, about the same time (coarse
+  /// levels sweep slower per entry than the finest).
+  int cycle_index = 2;
   int max_levels = 40;  ///< including the finest
   /// Coarsen until a level has at most this many unknowns (solved by dense LU, whose n^3 / 3
   /// factorisation is part of the setup: small keeps it a fraction of a fine sweep).
