@@ -130,13 +130,12 @@ void bench_case(const Case& c, bool quick) {
   field::SolverWorkspace ws;
   field::HarmonicField mg_field;
   const field::SolverParams mg = params(field::SolverType::kMultigrid);
-  rows.push_back(
-      run("multigrid V-cycles (default)", c.grid, c.sensor, mg, reps, nullptr, &mg_field));
+  rows.push_back(run("multigrid cycles (default)", c.grid, c.sensor, mg, reps, nullptr, &mg_field));
   rows.push_back(
       run_reused("  ... reused workspace", c.grid, c.sensor, c.moved_sensor, mg, reps, ws));
   field::SolverParams two = mg;
   two.threads = 2;
-  rows.push_back(run("multigrid V-cycles, 2 threads", c.grid, c.sensor, two, reps));
+  rows.push_back(run("multigrid cycles, 2 threads", c.grid, c.sensor, two, reps));
   field::SolverParams gm = mg;
   gm.multigrid.krylov = field::Krylov::kGmres;
   rows.push_back(run("multigrid + GMRES", c.grid, c.sensor, gm, reps));
