@@ -355,7 +355,7 @@ TEST(Multigrid, PaperRoomMeetsTheTargetWithinAFixedBudget) {
 // itself, not an estimate, since the stop test and the reported residual are this value.
 // Checked cycle by cycle on a random world and a 2D one, V- and W-cycles.
 TEST(Multigrid, CycleReturnsTheTrueResidualOfItsIterate) {
-  for (const Eigen::Vector3i dims : {Eigen::Vector3i(30, 26, 18), Eigen::Vector3i(60, 50, 1)}) {
+  for (const Eigen::Vector3i& dims : {Eigen::Vector3i(30, 26, 18), Eigen::Vector3i(60, 50, 1)}) {
     const DenseGrid g = testing::random_world(21, dims);
     const auto s = testing::random_free_cell(g, 4);
     ASSERT_TRUE(s);
