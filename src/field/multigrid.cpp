@@ -154,12 +154,7 @@ std::size_t Multigrid::reserved_bytes() const {
   std::size_t bytes = 0;
   const auto add = [&bytes](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
   for (const Level& l : levels_) {
-    add(l.own.ptr);
-    add(l.own.col);
-    add(l.own.w);
-    add(l.own.diag);
-    add(l.own.inv_diag);
-    add(l.own.axis);
+    bytes += l.own.reserved_bytes();
     add(l.own_red);
     add(l.own_black);
     add(l.own_coord);

@@ -28,6 +28,12 @@ struct Csr {
   std::vector<std::uint8_t> axis;  ///< per entry, the axis (0..2) the link runs along
   /// Stencil entries touched by one sweep (diagonal included): the work-unit yardstick.
   double entries() const { return static_cast<double>(n) + static_cast<double>(col.size()); }
+  /// Bytes the arrays hold reserved (a workspace's memory report).
+  std::size_t reserved_bytes() const {
+    return ptr.capacity() * sizeof(int) + col.capacity() * sizeof(int) +
+           w.capacity() * sizeof(double) + diag.capacity() * sizeof(double) +
+           inv_diag.capacity() * sizeof(double) + axis.capacity() * sizeof(std::uint8_t);
+  }
 };
 
 /// A link from an unknown to a Dirichlet cell: its weight, along axis (0..2) toward side

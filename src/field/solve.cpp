@@ -464,12 +464,7 @@ std::size_t WorkspaceData::reserved_bytes() const {
   std::size_t bytes = 0;
   const auto add = [&bytes](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
   add(index);
-  add(op.a.ptr);
-  add(op.a.col);
-  add(op.a.w);
-  add(op.a.diag);
-  add(op.a.inv_diag);
-  add(op.a.axis);
+  bytes += op.a.reserved_bytes();
   add(op.dirichlet);
   add(op.rhs);
   add(op.cell);
