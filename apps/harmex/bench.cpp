@@ -487,9 +487,9 @@ void write_tables(const fs::path& dir, const std::vector<Job>& jobs,
   md << "# harmex bench\n\n"
      << "Each cell: mean ± sample std dev [min, max] over the seeds that ran. Explored: 100 x "
         "the fraction of runs that ended `complete` (no reachable frontier left). Ops as in "
-        "the paper's Table I: integration ops are voxel updates; planning ops are solver "
-        "voxel updates (harmonic) or ray-cell visits plus A* expansions (frontier, "
-        "nearest-frontier).\n";
+        "the paper's Table I: integration ops are the cells the beams step through; planning "
+        "ops are solver voxel updates (harmonic) or ray-cell visits plus A* expansions "
+        "(frontier, nearest-frontier).\n";
   std::ofstream csv(dir / "table.csv");
   if (!csv) throw IoError((dir / "table.csv").string() + ": cannot write");
   csv << "world,planner,metric,n,mean,std,min,max\n";

@@ -165,6 +165,21 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
       continue;
     }
     cloud.push_back(to_octo(p));
+    // OctoMap's traversal (computeRayKeys) steps one key along one axis at a time, so a
+    // beam from the origin's cell to its end cell visits 1 + the sum of |key change| cells.
+    // A beam beyond max range ends there (and clears free space only).
+    Eigen::Vector3d end = p;
+    const double length = (p - origin).norm();
+    if (max_range_m > 0.0 && length > max_range_m)
+      end = origin + (p - origin) * (max_range_m / length);
+    octomap::OcTreeKey from, to;
+    if (tree_->coordToKeyChecked(to_octo(origin), from) &&
+        tree_->coordToKeyChecked(to_octo(end), to)) {
+      std::uint64_t steps = 1;
+      for (int a = 0; a < 3; ++a)
+        steps += static_cast<std::uint64_t>(std::abs(int(from[a]) - int(to[a])));
+      stats.ray_steps += steps;
+    }
   }
   // The same update as OctoMap's insertPointCloud (so results match graph2tree exactly),
   // split so that the voxel updates can be counted: Eq. (13), occupied wins over free

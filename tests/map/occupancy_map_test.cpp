@@ -48,6 +48,8 @@ TEST(OccupancyMap, DepthImageOfPlaneMarksPlaneOccupiedFrontFreeBehindUnknown) {
   EXPECT_GT(stats.occupied_updates, 0u);
   EXPECT_GT(stats.free_updates, stats.occupied_updates);
   EXPECT_EQ(map.integration_ops(), stats.ops());
+  // Neighbouring beams share cells: more ray steps than cells updated.
+  EXPECT_GT(stats.ops(), stats.free_updates + stats.occupied_updates);
   // Along the optical axis: free in front, occupied at the wall, unknown behind.
   for (double x = 0.15; x < 1.95; x += 0.1) {
     EXPECT_EQ(map.state_at({x, 0.05, 0.05}), CellState::kFree) << "x=" << x;
@@ -59,6 +61,28 @@ TEST(OccupancyMap, DepthImageOfPlaneMarksPlaneOccupiedFrontFreeBehindUnknown) {
   }
   // Every occupied voxel lies in the wall's cell layer.
   for (const auto& c : map.occupied_centers()) EXPECT_NEAR(c.x(), 2.05, 1e-4);
+}
+
+TEST(OccupancyMap, IntegrationOpsCountTheCellsEachBeamStepsThrough) {
+  MapParams params;
+  params.resolution_m = 0.1;
+  OccupancyMap map(params);
+  const Eigen::Vector3d origin(0.05, 0.05, 0.05);
+  // Along x, 20 cells on: the origin's cell, 19 free ones, the end cell.
+  IntegrationStats s = map.integrate_cloud({{2.05, 0.05, 0.05}}, origin, 10.0);
+  EXPECT_EQ(s.ray_steps, 21u);
+  EXPECT_EQ(s.free_updates + s.occupied_updates, 21u);
+  // A 6-connected traversal to a cell 3 on in x and 2 in y: 1 + 3 + 2 cells.
+  s = map.integrate_cloud({{0.35, 0.25, 0.05}}, origin, 10.0);
+  EXPECT_EQ(s.ray_steps, 6u);
+  // Two identical beams: twice the steps, each cell still updated once.
+  s = map.integrate_cloud({{2.05, 0.05, 0.05}, {2.05, 0.05, 0.05}}, origin, 10.0);
+  EXPECT_EQ(s.ray_steps, 42u);
+  EXPECT_EQ(s.free_updates + s.occupied_updates, 21u);
+  // Beyond max range the beam stops there: 1 + 10 cells to x = 1.05.
+  s = map.integrate_cloud({{4.05, 0.05, 0.05}}, origin, 1.0);
+  EXPECT_EQ(s.ray_steps, 11u);
+  EXPECT_EQ(map.integration_ops(), 21u + 6u + 42u + 11u);
 }
 
 TEST(OccupancyMap, BeamsBeyondMaxRangeClearButMarkNothing) {

@@ -35,14 +35,18 @@ struct MapParams {
   void validate() const;
 };
 
-/// What one integration did. `ops` counts voxel updates made by raycasting (the paper's
-/// "integration ops", Table I): every free and occupied cell update of the scan.
+/// What one integration did. `ops` is the paper's "integration ops" (Table I: "the
+/// approximate number of raytracing operations used to fuse depth measurements"): the cells
+/// each beam's ray traversal steps through, its end cell included, summed over the beams.
+/// OctoMap then merges the beams' cells so that each cell is updated once per scan
+/// (free_updates, occupied_updates: far fewer, as neighbouring beams share most cells).
 struct IntegrationStats {
   std::uint64_t rays = 0;
   std::uint64_t skipped = 0;  ///< invalid depths (NaN, 0, inf)
+  std::uint64_t ray_steps = 0;
   std::uint64_t free_updates = 0;
   std::uint64_t occupied_updates = 0;
-  std::uint64_t ops() const { return free_updates + occupied_updates; }
+  std::uint64_t ops() const { return ray_steps; }
 };
 
 class OccupancyMap {
