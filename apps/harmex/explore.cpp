@@ -32,6 +32,8 @@ struct ExploreOptions {
   int max_scans = 3000;
   double time_limit_s = 0.0;
   double robot_radius_m = 0.0;
+  double view_standoff_m = explore::ExplorerParams{}.view_standoff_m;
+  bool look_along_path = false;
   bool mode_2d = false;
   bool mode_3d = false;
   std::string out;
@@ -152,6 +154,8 @@ int run_explore(const ExploreOptions& o) {
   params.time_limit_s = o.time_limit_s;
   params.mode_2d = spec.mode_2d;
   params.robot_radius_m = o.robot_radius_m;
+  params.view_standoff_m = o.view_standoff_m;
+  params.look_at_target = !o.look_along_path;
   params.snapshot_every = o.snapshot_every;
 
   io::RunInfo info;
@@ -236,6 +240,12 @@ void add_explore_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--robot-radius", opts->robot_radius_m, "Inflate obstacles by this (m)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--view-standoff", opts->view_standoff_m,
+                  "Look at a frontier cell from this far short of it (m; 0: from inside it)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--look-along-path", opts->look_along_path,
+                "On the way, always look along the path (default: at the target once in sight)");
   auto* flag_2d =
       sub->add_flag("--2d", opts->mode_2d, "Explore the horizontal plane of the start (yaw only)");
   sub->add_flag("--3d", opts->mode_3d, "Explore in 3D even if the world file says mode: 2d")

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "harmex/core/error.hpp"
+#include "harmex/explore/path_utils.hpp"
 #include "harmex/map/frontier.hpp"
 
 namespace harmex::explore {
@@ -66,7 +67,7 @@ WalkResult walk(const std::vector<Eigen::Vector3d>& path, double budget_m) {
 
 // A path is still good if every point along it (sampled at under half a cell) lies in a
 // free cell of the new grid.
-bool path_is_free(const map::DenseGrid& grid, const std::vector<Eigen::Vector3d>& path) {
+bool sampled_path_is_free(const map::DenseGrid& grid, const std::vector<Eigen::Vector3d>& path) {
   const double step = 0.4 * grid.cell_m();
   for (std::size_t i = 0; i < path.size(); ++i) {
     const Eigen::Vector3d a = path[i];
@@ -196,6 +197,9 @@ void ExplorerParams::validate() const {
   if (max_arrivals_per_target < 1) {
     throw InvalidArgument("explorer: max_arrivals_per_target must be at least 1");
   }
+  if (!(std::isfinite(view_standoff_m) && view_standoff_m >= 0.0)) {
+    throw InvalidArgument("explorer: view_standoff_m must be >= 0");
+  }
   if (!(std::isfinite(relocate_radius_m) && relocate_radius_m >= 0.0)) {
     throw InvalidArgument("explorer: relocate_radius_m must be >= 0");
   }
@@ -299,6 +303,8 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
     std::vector<Eigen::Vector3d> path;
     Eigen::Vector3d view = Eigen::Vector3d::UnitX();
     std::optional<map::CellIndex> target;
+    /// The centre of the target's unknown side: what the course goes to see.
+    std::optional<Eigen::Vector3d> aim;
   };
   std::optional<Course> course;
   constexpr int kStuckScans = 8;
@@ -471,9 +477,24 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
     // A kept course continues from where the camera is now believed to be.
     if (course && !course->path.empty()) course->path.front() = here;
     const bool keep_course = !stuck && course && course->path.size() > 1 &&
-                             path_is_free(grid, course->path) &&
+                             sampled_path_is_free(grid, course->path) &&
                              (!course->target || map::is_frontier(grid, *course->target));
-    if (!keep_course) course = Course{plan.path, plan.goal_view_direction, plan.target};
+    if (!keep_course) {
+      course = Course{plan.path, plan.goal_view_direction, plan.target, std::nullopt};
+      if (plan.target) {
+        course->aim = grid.center(*plan.target) + grid.cell_m() * into_unknown(grid, *plan.target);
+      }
+      if (plan.ends_in_target && course->aim && params_.view_standoff_m > 0.0) {
+        // Look at the target from a standoff (see ExplorerParams::view_standoff_m), from the
+        // last point of the path that far from its unknown side.
+        const auto it = arrivals.find(grid.linear(*plan.target));
+        const int tries = it == arrivals.end() ? 0 : std::min(it->second, 30);
+        const double standoff = std::ldexp(params_.view_standoff_m, -tries);
+        course->path = stop_short(course->path, *course->aim, standoff);
+        const Eigen::Vector3d look = *course->aim - course->path.back();
+        if (look.norm() > 1e-9) course->view = look.normalized();
+      }
+    }
 
     // Move along the path to the next scan pose: the planned path is in the estimated frame,
     // the true camera makes the same motion.
@@ -498,8 +519,15 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
       }
     }
     position = prev;
-    // At the path's end look into the unknown; on the way, along the path.
-    Eigen::Vector3d look = to_true.linear() * (w.reached_end ? course->view : w.direction);
+    // At the path's end look into the unknown; on the way, at the target once it is in
+    // range and in sight (see ExplorerParams::look_at_target), else along the path.
+    Eigen::Vector3d look_est = w.reached_end ? course->view : w.direction;
+    if (!w.reached_end && params_.look_at_target && course->aim &&
+        (*course->aim - prev_est).norm() <= sensor_.max_range_m() &&
+        segment_is_free(grid, prev_est, grid.center(*course->target), grid.cell_of(prev_est))) {
+      look_est = *course->aim - prev_est;
+    }
+    Eigen::Vector3d look = to_true.linear() * look_est;
     if (params_.mode_2d) look.z() = 0.0;
     if (look.norm() > 1e-9) view_angles(look, yaw, pitch);
     if (params_.mode_2d) pitch = 0.0;

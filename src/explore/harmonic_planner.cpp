@@ -57,6 +57,7 @@ PlanResult HarmonicPlanner::plan(const PlanRequest& request) {
   result.goal_view_direction = s.end_view_direction;
   if (s.reached_frontier) {
     result.target = s.target_cell;
+    result.ends_in_target = true;
     // Look into the unexplored region (the paper: perpendicular to the boundary): toward the
     // target's unknown neighbours, whose direction -grad phi only approximates where the
     // frontier is a thin strip along a wall.

@@ -93,6 +93,7 @@ PlanResult NearestFrontierPlanner::plan(const PlanRequest& request) {
     result.message = "the sensor's cell is a frontier: looking into it";
   } else {
     result.path = waypoints(grid, wave.cells, request.sensor_position);
+    result.ends_in_target = true;
     result.goal_view_direction = view_direction(grid, goal);
     std::ostringstream s;
     s << "nearest frontier cell " << wave.length_m << " m away";

@@ -1,5 +1,6 @@
 #include "harmex/explore/path_utils.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -187,6 +188,31 @@ PlanningStart begin_plan(const PlanRequest& request, const std::string& planner)
                        std::to_string(ps.free_space.frontier_cells) + " frontier cells elsewhere)";
   }
   return ps;
+}
+
+std::vector<Eigen::Vector3d> stop_short(const std::vector<Eigen::Vector3d>& path,
+                                        const Eigen::Vector3d& aim, double standoff_m) {
+  if (path.empty()) return {};
+  std::vector<Eigen::Vector3d> kept{path.front()};
+  if ((path.front() - aim).norm() < standoff_m) return kept;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if ((path[i] - aim).norm() >= standoff_m) {
+      kept.push_back(path[i]);
+      continue;
+    }
+    // |a + t d - aim| = standoff_m at the smallest t in (0, 1]: a is outside, b inside.
+    const Eigen::Vector3d a = path[i - 1];
+    const Eigen::Vector3d d = path[i] - a;
+    const Eigen::Vector3d m = a - aim;
+    const double qa = d.squaredNorm();
+    const double qb = 2.0 * m.dot(d);
+    const double qc = m.squaredNorm() - standoff_m * standoff_m;
+    const double disc = std::max(qb * qb - 4.0 * qa * qc, 0.0);
+    const double t = std::clamp((-qb - std::sqrt(disc)) / (2.0 * qa), 0.0, 1.0);
+    if (t > 0.0) kept.push_back(a + t * d);
+    break;
+  }
+  return kept;
 }
 
 }  // namespace harmex::explore

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "harmex/core/error.hpp"
+#include "harmex/explore/path_utils.hpp"
 #include "harmex/explore/sim_depth_source.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/sim/depth_camera.hpp"
@@ -305,6 +306,84 @@ TEST(Explorer, AnEstimateInsideAWallPlansFromTheNearestFreeCell) {
   }
 }
 
+// Plans a straight path to a frontier cell 1-4 m away that the sensor sees along known
+// free cells, and whose unknown side lies off that line (so that looking at it and looking
+// along the path differ); a stay where there is none.
+class StraightToFrontierPlanner : public Planner {
+ public:
+  std::string name() const override { return "straight"; }
+  PlanResult plan(const PlanRequest& request) override {
+    PlanningStart ps = begin_plan(request, name());
+    if (ps.done) return *ps.done;
+    const map::DenseGrid& g = request.grid;
+    const Eigen::Vector3d from = request.sensor_position;
+    PlanResult r;
+    r.status = PlanStatus::kPath;
+    r.path = {from};
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (!ps.free_space.reachable_frontier(i)) continue;
+      const map::CellIndex c = g.unlinear(i);
+      const Eigen::Vector3d to = g.center(c);
+      const Eigen::Vector3d aim = to + g.cell_m() * into_unknown(g, c);
+      const double d = (to - from).norm();
+      if (d < 1.0 || d > 4.0 || !segment_is_free(g, from, to, g.cell_of(from))) continue;
+      if ((to - from).normalized().dot((aim - from).normalized()) > std::cos(0.1)) continue;
+      r.path = {from, to};
+      r.target = c;
+      r.ends_in_target = true;
+      r.goal_view_direction = into_unknown(g, c);
+      aims.push_back(aim);
+      return r;
+    }
+    return r;
+  }
+  std::vector<Eigen::Vector3d> aims;  // of every course planned
+};
+
+TEST(Explorer, OnTheWayTheCameraLooksAtTheTargetOnceInSight) {
+  const sim::WorldSpec spec = small_world();
+  for (const bool look : {true, false}) {
+    Rig rig(spec);
+    rig.params.max_scans = 2;
+    rig.params.look_at_target = look;
+    StraightToFrontierPlanner planner;
+    const ExplorationResult r =
+        Explorer(rig.params, rig.source, planner, rig.probe()).run(spec.start.position, 90, 0);
+    // The first plan (after scan 1, looking along +y down the 3 m room) is a straight
+    // course; scan 2 is 0.5 m along it.
+    ASSERT_GE(planner.aims.size(), 1u);  // the loop also plans after the last scan
+    ASSERT_EQ(r.scans, 2);
+    const PathPose& at = r.path.back();
+    ASSERT_TRUE(at.scan);
+    EXPECT_NEAR((at.position - spec.start.position).norm(), spec.scan_spacing_m, 1e-9);
+    const Eigen::Vector3d forward =
+        camera_pose(at.position, at.yaw_deg, at.pitch_deg).linear().col(2);
+    const Eigen::Vector3d to_aim = (planner.aims[0] - at.position).normalized();
+    const Eigen::Vector3d along_path = (at.position - spec.start.position).normalized();
+    const double tenth_deg = std::cos(0.1 * M_PI / 180.0);
+    EXPECT_GT(forward.dot(look ? to_aim : along_path), tenth_deg) << look;
+    EXPECT_LT(forward.dot(look ? along_path : to_aim), tenth_deg) << look;
+  }
+}
+
+TEST(Explorer, CompletesASmallWorldAtAnyViewStandoff) {
+  // 0 goes into the target cell (the paper's end pose); the default looks at it from 1.5 m;
+  // in between a cell that stays a frontier is looked at from ever closer.
+  const sim::WorldSpec spec = small_world();
+  for (const char* name : {"harmonic", "nearest-frontier"}) {
+    for (const double standoff : {0.0, 0.75, 1.5}) {
+      Rig rig(spec);
+      rig.params.view_standoff_m = standoff;
+      auto planner = make_planner(name, config_for(spec));
+      const ExplorationResult r =
+          Explorer(rig.params, rig.source, *planner, rig.probe()).run(spec.start.position, 0, 0);
+      EXPECT_EQ(r.termination, Termination::kComplete) << name << " " << standoff << r.message;
+      EXPECT_GE(r.explored_surface_fraction, 0.99) << name << " " << standoff;
+      expect_path_in_free_space(r);
+    }
+  }
+}
+
 TEST(Explorer, BadParametersAreErrors) {
   const sim::WorldSpec spec = small_world();
   Rig rig(spec);
@@ -314,6 +393,9 @@ TEST(Explorer, BadParametersAreErrors) {
   EXPECT_THROW(Explorer(bad, rig.source, *planner), InvalidArgument);
   bad = rig.params;
   bad.relocate_radius_m = -1.0;
+  EXPECT_THROW(Explorer(bad, rig.source, *planner), InvalidArgument);
+  bad = rig.params;
+  bad.view_standoff_m = -0.5;
   EXPECT_THROW(Explorer(bad, rig.source, *planner), InvalidArgument);
   bad = rig.params;
   bad.max_scans = 0;

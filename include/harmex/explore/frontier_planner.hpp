@@ -35,7 +35,7 @@ namespace harmex::explore {
 
 /// Defaults: 25 candidates of 32 x 24 rays (the 128 x 96 image sampled every 4th pixel,
 /// about 2 deg apart at 65 deg hfov, 0.17 m at 5 m: finer than a 0.2 m cell). On
-/// paper_room (51^3 cells of 0.2 m, 5 m range) that is 0.41 M ray-cell visits per plan on
+/// paper_room_51 (51^3 cells of 0.2 m, 5 m range) that was 0.41 M ray-cell visits per plan on
 /// average over a run, Table I's 51 x 10^6 planning ops over 130 scans (0.39 M a plan).
 struct FrontierPlannerParams {
   int candidates = 25;           ///< N: poses hypothesised per plan

@@ -74,4 +74,12 @@ struct PlanningStart {
 };
 PlanningStart begin_plan(const PlanRequest& request, const std::string& planner);
 
+/// The path up to its first point within standoff_m (straight line) of aim, that point
+/// interpolated on the segment that crosses the sphere about aim; the start alone if it is
+/// already within. What is kept is part of the path, so it stays where the path was free.
+/// The loop uses it to look at a frontier cell from a standoff
+/// (ExplorerParams::view_standoff_m).
+std::vector<Eigen::Vector3d> stop_short(const std::vector<Eigen::Vector3d>& path,
+                                        const Eigen::Vector3d& aim, double standoff_m);
+
 }  // namespace harmex::explore

@@ -42,6 +42,10 @@ struct PlanResult {
   Eigen::Vector3d goal_view_direction = Eigen::Vector3d::UnitX();
   /// The frontier cell the path leads to (or the one viewed).
   std::optional<map::CellIndex> target;
+  /// True where the path ends inside the target cell (the streamline, the wavefront): the
+  /// loop may then stop short of it and look at it (ExplorerParams::view_standoff_m). False
+  /// where the path ends at a viewing pose the planner chose itself (frontier).
+  bool ends_in_target = false;
   std::uint64_t planning_ops = 0;  ///< solver voxel updates, or rays cast, plus expansions
   int fallbacks = 0;               ///< streamline guard fallbacks (harmonic only)
   int solve_iterations = 0;
