@@ -1,9 +1,12 @@
-# The paper's simulated environment (Shade & Newman, ICRA 2011, section VII-A): a closed box
-# of 51^3 cells at 0.2 m (10.2 m a side) with internal horizontal and vertical walls. Two
+# The paper's simulated environment read from its grid size (Shade & Newman, ICRA 2011,
+# section VII-A: "an occupancy grid with 132651 (51^3) elements", voxels of 20 cm): a closed
+# box of 51^3 cells at 0.2 m (10.2 m a side, 1061 m^3, ten times the paper's "100 m^3
+# bounding box") with internal horizontal and vertical walls. paper_room is the other
+# reading, the one the paper's results agree with; see README, "Reproducing Table I". Two
 # levels 4.8 m tall, joined by a 2 x 2 m opening in the floor between them; on each level a
 # wall with a 1.2 x 2.4 m doorway. The camera starts in a corner of the lower level.
 # Every face lies on the 0.2 m grid; every opening is at least 6 cells wide.
-name: paper_room
+name: paper_room_51
 resolution_m: 0.2
 bounds: {min: [0, 0, 0], max: [10.2, 10.2, 10.2]}
 solids:

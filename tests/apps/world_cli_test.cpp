@@ -41,11 +41,15 @@ class WorldCli : public ::testing::Test {
 };
 
 TEST_F(WorldCli, CheckPrintsTheSizesOfEveryShippedWorld) {
-  const CliRun r = harmex("world check paper_room");
+  CliRun r = harmex("world check paper_room");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("23 x 23 x 23 = 12167"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reachable free      8532 cells"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("observable surface"), std::string::npos) << r.output;
+  r = harmex("world check paper_room_51");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("51 x 51 x 51 = 132651"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("reachable free      113140 cells"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("observable surface"), std::string::npos) << r.output;
   for (const auto& entry : fs::directory_iterator(fs::path(HARMEX_SOURCE_DIR) / "worlds")) {
     if (entry.path().extension() != ".yaml") continue;
     const CliRun w = harmex("world check " + entry.path().string());
@@ -93,10 +97,11 @@ TEST_F(WorldCli, BadWorldsExitTwoWithOneLineNamingTheKey) {
 }
 
 TEST_F(WorldCli, RenderWritesTheDepthImage) {
-  // From (2.1, 1.1, 1.1) looking along +x, the lower wall's face x = 5.0 is 2.9 m ahead:
+  // In paper_room_51, from (2.1, 1.1, 1.1) looking along +x, the lower wall's face x = 5.0
+  // is 2.9 m ahead:
   // z-depth is the same for every pixel on it.
   const std::string grey = (dir_ / "grey.png").string();
-  CliRun r = harmex("world render paper_room --pose 2.1 1.1 1.1 0 0 --out " + grey);
+  CliRun r = harmex("world render paper_room_51 --pose 2.1 1.1 1.1 0 0 --out " + grey);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const cv::Mat g = cv::imread(grey, cv::IMREAD_UNCHANGED);
   ASSERT_EQ(g.cols, 128);
@@ -105,7 +110,7 @@ TEST_F(WorldCli, RenderWritesTheDepthImage) {
   EXPECT_NEAR(g.at<std::uint8_t>(48, 64), 255.0 * (1.0 - 2.901 / 5.0), 1.0);
 
   const std::string mm = (dir_ / "mm.png").string();
-  r = harmex("world render paper_room --pose 2.1 1.1 1.1 0 0 --mm --out " + mm);
+  r = harmex("world render paper_room_51 --pose 2.1 1.1 1.1 0 0 --mm --out " + mm);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const cv::Mat m = cv::imread(mm, cv::IMREAD_UNCHANGED);
   ASSERT_EQ(m.type(), CV_16UC1);

@@ -33,7 +33,8 @@ std::vector<fs::path> shipped_worlds() {
 }
 
 TEST(ShippedWorlds, TheIssueListIsThere) {
-  for (const char* name : {"paper_room", "office", "two_floors", "maze", "pillars", "geb079"}) {
+  for (const char* name :
+       {"paper_room", "paper_room_51", "office", "two_floors", "maze", "pillars", "geb079"}) {
     EXPECT_TRUE(fs::is_regular_file(kWorlds / (std::string(name) + ".yaml"))) << name;
   }
   EXPECT_TRUE(fs::is_regular_file(kWorlds / "geb079.bt"));
@@ -84,8 +85,19 @@ TEST(ShippedWorlds, EveryWorldPassesCheck) {
   }
 }
 
-TEST(ShippedWorlds, PaperRoomIsThePapersGrid) {
+TEST(ShippedWorlds, PaperRoomIsThePapersVolume) {
   const sim::WorldSpec spec = load_world((kWorlds / "paper_room.yaml").string());
+  const sim::GroundTruth gt{sim::World(spec)};
+  EXPECT_EQ(gt.dims(), Eigen::Vector3i(23, 23, 23));  // 4.6 m a side: 97 m^3 (paper: 100 m^3)
+  EXPECT_DOUBLE_EQ(spec.resolution_m, 0.2);
+  EXPECT_DOUBLE_EQ(spec.camera.hfov_deg, 65.0);
+  // 21^3 inside the outer walls, less the slab (21^2 - 6^2) and two walls with doorways
+  // (21 * 10 - 6 * 8 each).
+  EXPECT_EQ(gt.reachable_cells(), 21u * 21 * 21 - (21 * 21 - 36) - 2 * (21 * 10 - 48));
+}
+
+TEST(ShippedWorlds, PaperRoom51IsThePapersGrid) {
+  const sim::WorldSpec spec = load_world((kWorlds / "paper_room_51.yaml").string());
   const sim::GroundTruth gt{sim::World(spec)};
   EXPECT_EQ(gt.dims(), Eigen::Vector3i(51, 51, 51));  // 132651 cells, paper section VII-A
   EXPECT_DOUBLE_EQ(spec.resolution_m, 0.2);
