@@ -164,8 +164,19 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
     for (const auto& c : centers) out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
     check_written(out, p);
   }
+  // A reused run folder must not keep an earlier run's field snapshots, nor the field_KKK.png
+  // drawn from them: the report would plot them as this run's.
+  const fs::path snaps = dir / "snapshots";
+  fs::remove_all(snaps, ec);
+  if (ec) throw IoError(snaps.string() + ": cannot remove the old snapshots: " + ec.message());
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() > 10 && n.rfind("field_", 0) == 0 && e.path().extension() == ".png" &&
+        n.find_first_not_of("0123456789", 6) == n.size() - 4) {
+      fs::remove(e.path(), ec);
+    }
+  }
   if (!r.snapshots.empty()) {
-    const fs::path snaps = dir / "snapshots";
     fs::create_directories(snaps, ec);
     if (ec) throw IoError(snaps.string() + ": cannot create: " + ec.message());
     for (const auto& s : r.snapshots) write_snapshot(snaps, s, info.mode);

@@ -117,6 +117,23 @@ TEST(CliExplore, RunFolderAndSameSeedSameMetrics) {
   EXPECT_EQ(metrics[0], metrics[1]);
 }
 
+TEST(CliExplore, AReusedRunFolderKeepsNoSnapshotOfAnEarlierRun) {
+  const auto dir = temp_dir("reused");
+  const CliRun first =
+      harmex("explore --world " + kTinyWorld + " --quiet --snapshot-every 1 --out " + dir.string());
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(std::filesystem::exists(dir / "snapshots" / "snapshot_002.json"));
+  std::ofstream(dir / "field_002.png") << "an earlier run's figure";
+  std::ofstream(dir / "field_notes.png") << "not ours";
+  const CliRun second =
+      harmex("explore --world " + kTinyWorld + " --quiet --snapshot-every 0 --out " + dir.string());
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "snapshots"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "field_002.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "field_notes.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "metrics.json"));
+}
+
 TEST(CliExplore, ReportDrawsThePngsOfARealRun) {
   const auto dir = temp_dir("report");
   const CliRun r = harmex("explore --world " + kTinyWorld +
