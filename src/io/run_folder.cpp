@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <vector>
 
 #include "harmex/core/error.hpp"
 
@@ -169,13 +170,15 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
   const fs::path snaps = dir / "snapshots";
   fs::remove_all(snaps, ec);
   if (ec) throw IoError(snaps.string() + ": cannot remove the old snapshots: " + ec.message());
+  std::vector<fs::path> old_figures;  // field_<digits>.png, collected before removing
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
     if (n.size() > 10 && n.rfind("field_", 0) == 0 && e.path().extension() == ".png" &&
         n.find_first_not_of("0123456789", 6) == n.size() - 4) {
-      fs::remove(e.path(), ec);
+      old_figures.push_back(e.path());
     }
   }
+  for (const auto& f : old_figures) fs::remove(f, ec);
   if (!r.snapshots.empty()) {
     fs::create_directories(snaps, ec);
     if (ec) throw IoError(snaps.string() + ": cannot create: " + ec.message());

@@ -170,14 +170,16 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
     // A beam beyond max range ends there (and clears free space only).
     Eigen::Vector3d end = p;
     const double length = (p - origin).norm();
-    if (max_range_m > 0.0 && length > max_range_m)
+    if (max_range_m > 0.0 && length > max_range_m) {
       end = origin + (p - origin) * (max_range_m / length);
+    }
     octomap::OcTreeKey from, to;
     if (tree_->coordToKeyChecked(to_octo(origin), from) &&
         tree_->coordToKeyChecked(to_octo(end), to)) {
       std::uint64_t steps = 1;
-      for (int a = 0; a < 3; ++a)
+      for (int a = 0; a < 3; ++a) {
         steps += static_cast<std::uint64_t>(std::abs(int(from[a]) - int(to[a])));
+      }
       stats.ray_steps += steps;
     }
   }
