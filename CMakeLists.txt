@@ -52,7 +52,9 @@ endif()
 install(TARGETS harmex_options EXPORT harmexTargets)
 
 # --- The library: one static library per stage of the loop; the arrows point one way ----
-# core <- map <- field <- plan <- explore;  core <- sim, core <- sense;  io and the CLI on top.
+# core <- map <- field <- plan (streamline, A*, the planners) <- explore (the loop);
+# core <- sim, core <- sense;  sources (depth from sim and sense) above explore;  io and the
+# CLI on top.
 function(harmex_module name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB _sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -84,13 +86,15 @@ harmex_module(plan DEPS harmex_field)
 harmex_module(sim DEPS harmex_map embree)
 harmex_module(sense DEPS harmex_core opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
                          opencv_features2d Ceres::ceres)
-harmex_module(explore DEPS harmex_plan harmex_sim harmex_sense)
-harmex_module(io DEPS harmex_explore yaml-cpp nlohmann_json::nlohmann_json)
+harmex_module(explore DEPS harmex_plan harmex_map)
+harmex_module(sources DEPS harmex_explore harmex_sim harmex_sense)
+harmex_module(io DEPS harmex_sources yaml-cpp nlohmann_json::nlohmann_json)
 
 add_library(harmex INTERFACE)
 add_library(harmex::harmex ALIAS harmex)
 target_link_libraries(harmex INTERFACE harmex_core harmex_map harmex_field harmex_plan
-                                       harmex_sim harmex_sense harmex_explore harmex_io)
+                                       harmex_sim harmex_sense harmex_explore harmex_sources
+                                       harmex_io)
 install(TARGETS harmex EXPORT harmexTargets)
 install(DIRECTORY include/harmex DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

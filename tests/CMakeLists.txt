@@ -19,7 +19,10 @@ foreach(_dir ${_test_dirs})
         HARMEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
       # A module's tests link only that module (and what it depends on), so each module
       # builds and tests on its own; tests/apps run the CLI and link everything.
-      if(TARGET harmex_${_module})
+      # The planner and loop tests explore simulated worlds: they link the sources too.
+      if(_module STREQUAL "plan" OR _module STREQUAL "explore")
+        set(_lib harmex_${_module} harmex_sources)
+      elseif(TARGET harmex_${_module})
         set(_lib harmex_${_module})
       else()
         set(_lib harmex::harmex)

@@ -37,7 +37,7 @@
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
-#include "harmex/explore/planner.hpp"
+#include "harmex/plan/make_planner.hpp"
 #include "harmex/io/world_file.hpp"
 
 extern char** environ;
@@ -579,7 +579,7 @@ std::vector<WorldEntry> resolve_worlds(const BenchOptions& o) {
 }
 
 void check_planners(const std::vector<std::string>& planners) {
-  const std::vector<std::string> known = explore::planner_names();
+  const std::vector<std::string> known = plan::planner_names();
   std::set<std::string> seen;
   for (const std::string& p : planners) {
     if (std::find(known.begin(), known.end(), p) == known.end()) {

@@ -11,9 +11,10 @@
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
-#include "harmex/explore/sim_depth_source.hpp"
-#include "harmex/explore/stereo_depth_source.hpp"
-#include "harmex/explore/vo_stereo_source.hpp"
+#include "harmex/plan/make_planner.hpp"
+#include "harmex/sources/sim_depth_source.hpp"
+#include "harmex/sources/stereo_depth_source.hpp"
+#include "harmex/sources/vo_stereo_source.hpp"
 #include "harmex/io/run_folder.hpp"
 #include "harmex/io/world_file.hpp"
 #include "harmex/sim/depth_camera.hpp"
@@ -121,30 +122,30 @@ int run_explore(const ExploreOptions& o) {
   // integrated at the world camera's width x height (downsampled from the stereo images).
   sim::DepthCamera camera(world, spec.camera, o.seed);
   sim::StereoCamera stereo_camera(world, spec.camera, o.seed);
-  explore::StereoDepthParams stereo;
+  sources::StereoDepthParams stereo;
   stereo.matcher.kind = sense::parse_matcher_kind(o.matcher);
   std::unique_ptr<explore::DepthSource> source;
-  explore::VoStereoSource* vo_source = nullptr;
+  sources::VoStereoSource* vo_source = nullptr;
   if (o.sensor == "depth") {
-    source = std::make_unique<explore::SimDepthSource>(camera);
+    source = std::make_unique<sources::SimDepthSource>(camera);
   } else if (o.pose == "true") {
-    source = std::make_unique<explore::StereoDepthSource>(
+    source = std::make_unique<sources::StereoDepthSource>(
         stereo_camera, spec.camera.width, spec.camera.height, spec.camera.max_range_m, stereo);
   } else {
-    explore::VoStereoParams vp;
+    sources::VoStereoParams vp;
     vp.depth = stereo;
-    auto vo = std::make_unique<explore::VoStereoSource>(
+    auto vo = std::make_unique<sources::VoStereoSource>(
         stereo_camera, spec.camera.width, spec.camera.height, spec.camera.max_range_m, vp);
     vo_source = vo.get();
     source = std::move(vo);
   }
   explore::DepthSource& sensor = *source;
 
-  explore::PlannerConfig pc;
+  plan::PlannerConfig pc;
   pc.intrinsics = spec.camera.intrinsics();
   pc.max_range_m = spec.camera.max_range_m;
   pc.seed = o.seed;
-  const auto planner = explore::make_planner(o.planner, pc);
+  const auto planner = plan::make_planner(o.planner, pc);
 
   explore::ExplorerParams params;
   params.map.resolution_m = spec.resolution_m;
@@ -196,7 +197,7 @@ int run_explore(const ExploreOptions& o) {
   io::write_run_folder(out, info, result);
   if (!o.quiet) print_summary(std::cout, info, result, out);
   if (!o.quiet && vo_source != nullptr) {
-    const explore::VoSourceStats& v = vo_source->stats();
+    const sources::VoSourceStats& v = vo_source->stats();
     std::cout << "  " << std::left << std::setw(28) << "vo frames (failed)"
               << " " << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
               << "\n";

@@ -5,14 +5,29 @@
 #include <cmath>
 
 #include "harmex/core/error.hpp"
-#include "harmex/explore/path_utils.hpp"
-#include "harmex/explore/sim_depth_source.hpp"
+#include "harmex/explore/planning_grid.hpp"
 #include "harmex/map/frontier.hpp"
+#include "harmex/plan/make_planner.hpp"
+#include "harmex/plan/path_utils.hpp"
 #include "harmex/sim/depth_camera.hpp"
 #include "harmex/sim/ground_truth.hpp"
 #include "harmex/sim/world.hpp"
+#include "harmex/sources/sim_depth_source.hpp"
 
 namespace harmex::explore {
+
+using plan::make_planner;
+using plan::Planner;
+using plan::PlannerConfig;
+using plan::PlanRequest;
+using plan::PlanResult;
+using plan::PlanStatus;
+using sources::SimDepthSource;
+
+using plan::begin_plan;
+using plan::into_unknown;
+using plan::PlanningStart;
+using plan::segment_is_free;
 namespace {
 
 Eigen::AlignedBox3d box(double x0, double y0, double z0, double x1, double y1, double z1) {

@@ -1,16 +1,20 @@
-#include "harmex/explore/harmonic_planner.hpp"
+#include "harmex/plan/harmonic_planner.hpp"
 
 #include <chrono>
 #include <string>
 
-#include "harmex/explore/path_utils.hpp"
+#include "harmex/plan/path_utils.hpp"
 #include "harmex/plan/harmonic_plan.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
+
+void HarmonicPlannerParams::validate() const {
+  solver.validate();
+  streamline.validate();
+}
 
 HarmonicPlanner::HarmonicPlanner(const HarmonicPlannerParams& params) : params_(params) {
-  params_.solver.validate();
-  params_.streamline.validate();
+  params_.validate();
 }
 
 PlanResult HarmonicPlanner::plan(const PlanRequest& request) {
@@ -74,4 +78,4 @@ std::optional<double> HarmonicPlanner::potential_at(const map::CellIndex& cell) 
   return field_.phi(cell);
 }
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

@@ -1,4 +1,4 @@
-#include "harmex/explore/nearest_frontier_planner.hpp"
+#include "harmex/plan/nearest_frontier_planner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "harmex/core/error.hpp"
-#include "harmex/explore/path_utils.hpp"
+#include "harmex/plan/path_utils.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/astar.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 using map::CellIndex;
 using map::DenseGrid;
@@ -103,4 +103,4 @@ PlanResult NearestFrontierPlanner::plan(const PlanRequest& request) {
   return result;
 }
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

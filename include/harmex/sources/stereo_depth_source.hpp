@@ -10,13 +10,13 @@
 
 #include <memory>
 
-#include "harmex/explore/explorer.hpp"
+#include "harmex/explore/depth_source.hpp"
 #include "harmex/sense/disparity_filter.hpp"
 #include "harmex/sense/matcher_factory.hpp"
 #include "harmex/sense/stereo_rig.hpp"
 #include "harmex/sim/stereo_camera.hpp"
 
-namespace harmex::explore {
+namespace harmex::sources {
 
 struct StereoDepthParams {
   /// The matcher (kind, disparity range). 96 disparities reach down to 0.5 m with the
@@ -56,7 +56,7 @@ struct StereoDepthParams {
   void validate() const;
 };
 
-class StereoDepthSource : public DepthSource {
+class StereoDepthSource : public explore::DepthSource {
  public:
   /// `camera` renders the pair (its params' stereo fields); the depth is integrated at
   /// depth_width x depth_height (the world camera's width and height) unless
@@ -68,7 +68,7 @@ class StereoDepthSource : public DepthSource {
   PinholeIntrinsics intrinsics() const override { return intrinsics_; }
   double max_range_m() const override { return max_range_m_; }
   /// Renders at the true pose, matches, returns the depth at that (true) pose.
-  Scan capture(const Eigen::Isometry3d& T_world_camera) override;
+  explore::Scan capture(const Eigen::Isometry3d& T_world_camera) override;
 
   /// The depth of a rendered pair at the integration resolution (what capture() returns).
   DepthImage measure(const sim::GreyImage& left, const sim::GreyImage& right);
@@ -105,4 +105,4 @@ DepthImage downsample_depth(const DepthImage& depth, int out_width, int out_heig
 /// The intrinsics of an image resampled from k's size to width x height (same field of view).
 PinholeIntrinsics scale_intrinsics(const PinholeIntrinsics& k, int width, int height);
 
-}  // namespace harmex::explore
+}  // namespace harmex::sources

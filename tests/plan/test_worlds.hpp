@@ -7,10 +7,10 @@
 #include <cstdint>
 
 #include "harmex/explore/explorer.hpp"
-#include "harmex/explore/planner.hpp"
 #include "harmex/map/dense_grid.hpp"
+#include "harmex/plan/planner.hpp"
 
-namespace harmex::explore::testworlds {
+namespace harmex::plan::testworlds {
 
 struct RandomWorld {
   map::DenseGrid grid;
@@ -30,8 +30,8 @@ RandomWorld random_partial_world(int seed, bool two_d);
 ExploreOutcome explore(Planner& planner, const PlannerConfig& config, bool two_d, int max_plans);
 /// The full loop (Explorer, simulated depth camera) on a 4 x 3 x 2 m room with a
 /// partition and a doorway, 0.2 m cells, 4 m range.
-ExplorationResult explore_small_room(Planner& planner, bool two_d);
+explore::ExplorationResult explore_small_room(Planner& planner, bool two_d);
 /// The planner config of that room's camera.
 PlannerConfig small_room_config(std::uint64_t seed);
 
-}  // namespace harmex::explore::testworlds
+}  // namespace harmex::plan::testworlds

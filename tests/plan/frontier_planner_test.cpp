@@ -1,4 +1,4 @@
-#include "harmex/explore/frontier_planner.hpp"
+#include "harmex/plan/frontier_planner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,16 +8,25 @@
 #include "harmex/core/camera.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
-#include "harmex/explore/path_utils.hpp"
-#include "harmex/explore/sim_depth_source.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/astar.hpp"
+#include "harmex/plan/path_utils.hpp"
 #include "harmex/sim/depth_camera.hpp"
 #include "harmex/sim/ground_truth.hpp"
 #include "harmex/sim/world.hpp"
+#include "harmex/sources/sim_depth_source.hpp"
 #include "test_worlds.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
+
+using explore::ExplorationResult;
+using explore::Explorer;
+using explore::ExplorerParams;
+using explore::PathPose;
+using explore::Termination;
+
+using explore::CoverageSample;
+using sources::SimDepthSource;
 
 // Worlds the planner tests of this folder share (nearest_frontier_planner_test.cpp declares
 // them again): hand-built grids, seeded random half-known ones, and a small exploration
@@ -506,4 +515,4 @@ TEST(FrontierPlanner, CompletesASmallRoomWithTheExplorer) {
 }
 
 }  // namespace
-}  // namespace harmex::explore
+}  // namespace harmex::plan

@@ -1,4 +1,4 @@
-#include "harmex/explore/stereo_depth_source.hpp"
+#include "harmex/sources/stereo_depth_source.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "harmex/core/error.hpp"
 
-namespace harmex::explore {
+namespace harmex::sources {
 
 namespace {
 
@@ -184,9 +184,9 @@ DepthImage StereoDepthSource::measure(const sim::GreyImage& left, const sim::Gre
   return depth;
 }
 
-Scan StereoDepthSource::capture(const Eigen::Isometry3d& T_world_camera) {
+explore::Scan StereoDepthSource::capture(const Eigen::Isometry3d& T_world_camera) {
   last_frame_ = camera_.render(T_world_camera);
   return {measure(last_frame_.left, last_frame_.right), T_world_camera, true};
 }
 
-}  // namespace harmex::explore
+}  // namespace harmex::sources

@@ -1,4 +1,4 @@
-#include "harmex/explore/path_utils.hpp"
+#include "harmex/plan/path_utils.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/astar.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 using map::CellIndex;
 using map::CellState;
@@ -215,4 +215,4 @@ std::vector<Eigen::Vector3d> stop_short(const std::vector<Eigen::Vector3d>& path
   return kept;
 }
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

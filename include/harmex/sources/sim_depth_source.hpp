@@ -1,17 +1,17 @@
 // The simulator's depth camera as the exploration loop's DepthSource.
 #pragma once
 
-#include "harmex/explore/explorer.hpp"
+#include "harmex/explore/depth_source.hpp"
 #include "harmex/sim/depth_camera.hpp"
 
-namespace harmex::explore {
+namespace harmex::sources {
 
-class SimDepthSource : public DepthSource {
+class SimDepthSource : public explore::DepthSource {
  public:
   explicit SimDepthSource(sim::DepthCamera& camera) : camera_(camera) {}
   PinholeIntrinsics intrinsics() const override { return camera_.intrinsics(); }
   double max_range_m() const override { return camera_.params().max_range_m; }
-  Scan capture(const Eigen::Isometry3d& T_world_camera) override {
+  explore::Scan capture(const Eigen::Isometry3d& T_world_camera) override {
     return {camera_.render(T_world_camera), T_world_camera, true};
   }
 
@@ -19,4 +19,4 @@ class SimDepthSource : public DepthSource {
   sim::DepthCamera& camera_;
 };
 
-}  // namespace harmex::explore
+}  // namespace harmex::sources

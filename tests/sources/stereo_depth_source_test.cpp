@@ -1,7 +1,7 @@
 // The stereo depth source (issue 8): a rendered textured pair through SAD5 gives depth
 // close to the simulator's true depth; a blank wall gives invalid pixels, not false depth;
 // downsampling keeps invalid invalid; integrated scans mark no free cell occupied.
-#include "harmex/explore/stereo_depth_source.hpp"
+#include "harmex/sources/stereo_depth_source.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "explore/stereo_test_worlds.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/map/occupancy_map.hpp"
 #include "harmex/sim/depth_camera.hpp"
 #include "harmex/sim/ground_truth.hpp"
 #include "harmex/sim/world.hpp"
+#include "sources/stereo_test_worlds.hpp"
 
-namespace harmex::explore {
+namespace harmex::sources {
 namespace {
 
 using V = Eigen::Vector3d;
@@ -199,7 +199,7 @@ TEST(StereoDepthSource, IntegratedScansMarkNoFreeCellOccupied) {
   for (double yaw = 0.0; yaw < 360.0; yaw += 45.0) {
     for (const V& p : {V(1.0, 1.0, 1.1), V(3.2, 2.2, 1.3)}) {
       const Eigen::Isometry3d pose = camera_pose(p, yaw, yaw == 90.0 ? 20.0 : -10.0);
-      const Scan s = source.capture(pose);
+      const explore::Scan s = source.capture(pose);
       ASSERT_TRUE(s.pose_valid);
       stereo_map.integrate_depth(s.depth, source.intrinsics(), s.T_world_camera,
                                  source.max_range_m());
@@ -246,4 +246,4 @@ TEST(StereoDepthSource, IntegratedScansMarkNoFreeCellOccupied) {
 }
 
 }  // namespace
-}  // namespace harmex::explore
+}  // namespace harmex::sources

@@ -1,4 +1,4 @@
-#include "harmex/explore/vo_stereo_source.hpp"
+#include "harmex/sources/vo_stereo_source.hpp"
 
 #include <cmath>
 #include <opencv2/core.hpp>
@@ -8,7 +8,7 @@
 
 #include "harmex/core/error.hpp"
 
-namespace harmex::explore {
+namespace harmex::sources {
 
 namespace {
 
@@ -103,10 +103,10 @@ void VoStereoSource::pass_through(const Eigen::Isometry3d& T_world_camera) {
   track(left_, right_, T_world_camera);
 }
 
-Scan VoStereoSource::capture(const Eigen::Isometry3d& T_world_camera) {
+explore::Scan VoStereoSource::capture(const Eigen::Isometry3d& T_world_camera) {
   depth_.camera().render_images(T_world_camera, left_, right_);
   const sense::VoFrameResult r = track(left_, right_, T_world_camera);
-  Scan scan;
+  explore::Scan scan;
   scan.pose_valid = sense::is_tracked(r.status);
   scan.T_world_camera = r.T_world_camera;
   if (scan.pose_valid) {
@@ -118,4 +118,4 @@ Scan VoStereoSource::capture(const Eigen::Isometry3d& T_world_camera) {
   return scan;
 }
 
-}  // namespace harmex::explore
+}  // namespace harmex::sources

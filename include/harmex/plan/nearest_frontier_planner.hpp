@@ -7,9 +7,9 @@
 // Planning ops: the wavefront's expansions.
 #pragma once
 
-#include "harmex/explore/planner.hpp"
+#include "harmex/plan/planner.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 class NearestFrontierPlanner : public Planner {
  public:
@@ -41,4 +41,4 @@ class NearestFrontierPlanner : public Planner {
   PlannerConfig config_;
 };
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

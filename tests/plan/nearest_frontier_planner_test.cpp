@@ -1,4 +1,4 @@
-#include "harmex/explore/nearest_frontier_planner.hpp"
+#include "harmex/plan/nearest_frontier_planner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,12 +6,18 @@
 
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
-#include "harmex/explore/path_utils.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/astar.hpp"
+#include "harmex/plan/path_utils.hpp"
 #include "test_worlds.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
+
+using explore::ExplorationResult;
+using explore::Explorer;
+using explore::ExplorerParams;
+using explore::PathPose;
+using explore::Termination;
 
 namespace testworlds {  // defined in frontier_planner_test.cpp
 }  // namespace testworlds
@@ -184,4 +190,4 @@ TEST(NearestFrontierPlanner, CompletesASmallRoomWithTheExplorer) {
 }
 
 }  // namespace
-}  // namespace harmex::explore
+}  // namespace harmex::plan

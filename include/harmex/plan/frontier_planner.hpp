@@ -28,10 +28,10 @@
 #include <random>
 #include <vector>
 
-#include "harmex/explore/nearest_frontier_planner.hpp"
-#include "harmex/explore/planner.hpp"
+#include "harmex/plan/nearest_frontier_planner.hpp"
+#include "harmex/plan/planner.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 /// Defaults: 25 candidates of 32 x 24 rays (the 128 x 96 image sampled every 4th pixel,
 /// about 2 deg apart at 65 deg hfov, 0.17 m at 5 m: finer than a 0.2 m cell). On
@@ -102,4 +102,4 @@ class FrontierPlanner : public Planner {
   NearestFrontierPlanner fallback_;
 };
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "explore/stereo_test_worlds.hpp"
-#include "harmex/explore/vo_stereo_source.hpp"
 #include "harmex/sim/world.hpp"
+#include "harmex/sources/vo_stereo_source.hpp"
+#include "sources/stereo_test_worlds.hpp"
 #include "test_data.hpp"
 
-namespace harmex::explore {
+namespace harmex::sources {
 namespace {
 
 using V = Eigen::Vector3d;
@@ -26,7 +26,7 @@ struct Waypoint {
 };
 
 struct Drive {
-  std::vector<Scan> scans;
+  std::vector<explore::Scan> scans;
   std::vector<Eigen::Isometry3d> truth;
   double path_m = 0.0;
   VoSourceStats stats;
@@ -175,4 +175,4 @@ TEST(VoStereoSource, TracksAgainAfterAGapOfBlankFrames) {
 }
 
 }  // namespace
-}  // namespace harmex::explore
+}  // namespace harmex::sources

@@ -5,13 +5,13 @@
 
 #include <optional>
 
-#include "harmex/explore/planner.hpp"
+#include "harmex/plan/planner.hpp"
 #include "harmex/field/harmonic_field.hpp"
 #include "harmex/field/solver_params.hpp"
 #include "harmex/field/solver_workspace.hpp"
 #include "harmex/plan/streamline.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 /// The solve the planner runs. Tighter than SolverParams' 1e-6 (the benchmark's equal-accuracy
 /// target): far from the sensor phi falls to 1e-3..1e-12 of its source value (1/r decay in
@@ -29,6 +29,8 @@ struct HarmonicPlannerParams {
   field::SolverParams solver = exploration_solver_params();
   plan::StreamlineParams streamline;
   bool warm_start = true;  ///< start each solve from the previous field
+  /// Throws InvalidArgument naming the bad field.
+  void validate() const;
 };
 
 class HarmonicPlanner : public Planner {
@@ -46,4 +48,4 @@ class HarmonicPlanner : public Planner {
   field::SolverWorkspace workspace_;  ///< the solver's arrays, reused from plan to plan
 };
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "harmex/explore/planner.hpp"
+#include "harmex/plan/planner.hpp"
 #include "harmex/map/dense_grid.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 /// The cell the sensor is in. In a 2D grid the slice's one layer, whatever the sensor's
 /// height (the slice is taken at the sensor's plane); nullopt outside the grid.
@@ -37,7 +37,7 @@ FreeSpace analyse_free_space(const map::DenseGrid& grid, const map::CellIndex& s
 
 /// Unit direction from a cell's centre toward the centroid of its unknown face neighbours
 /// (in-plane in 2D); if they cancel out, toward the first one; zero if it has none. (Unlike
-/// explore::unknown_direction it always gives a way to look at a frontier cell.)
+/// plan::unknown_direction it always gives a way to look at a frontier cell.)
 Eigen::Vector3d into_unknown(const map::DenseGrid& grid, const map::CellIndex& c);
 
 /// Waypoints of a cell path (cells[0] is the sensor's cell): the exact sensor position,
@@ -82,4 +82,4 @@ PlanningStart begin_plan(const PlanRequest& request, const std::string& planner)
 std::vector<Eigen::Vector3d> stop_short(const std::vector<Eigen::Vector3d>& path,
                                         const Eigen::Vector3d& aim, double standoff_m);
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

@@ -13,7 +13,7 @@
 #include "harmex/core/camera.hpp"
 #include "harmex/map/dense_grid.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 /// What a planner sees. The grid covers the exploration bounds; frontier cells the loop has
 /// given up on are already walled off (occupied), and obstacles are inflated by the robot
@@ -73,10 +73,4 @@ struct PlannerConfig {
   std::uint64_t seed = 0;
 };
 
-/// The planner names harmex knows: "harmonic", "frontier", "nearest-frontier".
-std::vector<std::string> planner_names();
-
-/// Makes a planner by name; throws InvalidArgument for an unknown name.
-std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerConfig& config);
-
-}  // namespace harmex::explore
+}  // namespace harmex::plan

@@ -1,4 +1,4 @@
-#include "harmex/explore/frontier_planner.hpp"
+#include "harmex/plan/frontier_planner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,11 +8,11 @@
 
 #include "harmex/core/camera.hpp"
 #include "harmex/core/error.hpp"
-#include "harmex/explore/path_utils.hpp"
+#include "harmex/plan/path_utils.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/astar.hpp"
 
-namespace harmex::explore {
+namespace harmex::plan {
 
 using map::CellIndex;
 using map::CellState;
@@ -282,4 +282,4 @@ PlanResult FrontierPlanner::plan(const PlanRequest& request) {
   return result;
 }
 
-}  // namespace harmex::explore
+}  // namespace harmex::plan

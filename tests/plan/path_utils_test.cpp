@@ -1,11 +1,11 @@
-#include "harmex/explore/path_utils.hpp"
+#include "harmex/plan/path_utils.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-namespace harmex::explore {
+namespace harmex::plan {
 namespace {
 
 using Eigen::Vector3d;
@@ -72,4 +72,4 @@ TEST(StopShort, RandomPathsAreCutOnThePathAtTheFirstCrossing) {
 }
 
 }  // namespace
-}  // namespace harmex::explore
+}  // namespace harmex::plan

@@ -22,10 +22,10 @@
 #include <random>
 #include <string>
 
-#include "harmex/explore/stereo_depth_source.hpp"
+#include "harmex/sources/stereo_depth_source.hpp"
 #include "harmex/sense/visual_odometry.hpp"
 
-namespace harmex::explore {
+namespace harmex::sources {
 
 struct VoStereoParams {
   StereoDepthParams depth;
@@ -64,7 +64,7 @@ struct VoSourceStats {
   std::string last_message;
 };
 
-class VoStereoSource : public DepthSource {
+class VoStereoSource : public explore::DepthSource {
  public:
   /// As StereoDepthSource; the camera must outlive the source.
   VoStereoSource(sim::StereoCamera& camera, int depth_width, int depth_height, double max_range_m,
@@ -74,7 +74,7 @@ class VoStereoSource : public DepthSource {
   double max_range_m() const override { return depth_.max_range_m(); }
   /// Renders at the true pose, tracks the frame, returns the depth at the VO's estimate
   /// (pose_valid = false if the frame was not tracked).
-  Scan capture(const Eigen::Isometry3d& T_world_camera) override;
+  explore::Scan capture(const Eigen::Isometry3d& T_world_camera) override;
   /// Renders at the true pose and tracks the frame (no depth).
   void pass_through(const Eigen::Isometry3d& T_world_camera) override;
   double pass_spacing_m() const override { return params_.pass_spacing_m; }
@@ -99,4 +99,4 @@ class VoStereoSource : public DepthSource {
   VoSourceStats stats_;
 };
 
-}  // namespace harmex::explore
+}  // namespace harmex::sources

@@ -1,0 +1,30 @@
+// Planners by name, with every planner's parameters in one struct, so a caller (the CLI, a
+// config file) reaches each planner's settings through one door.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "harmex/plan/frontier_planner.hpp"
+#include "harmex/plan/harmonic_planner.hpp"
+#include "harmex/plan/planner.hpp"
+
+namespace harmex::plan {
+
+/// The settings of every planner harmex knows; make_planner hands each its own part.
+struct PlannerParams {
+  HarmonicPlannerParams harmonic;  ///< "harmonic" (the paper's)
+  FrontierPlannerParams frontier;  ///< "frontier" (the paper's baseline)
+  /// Throws InvalidArgument naming the bad field.
+  void validate() const;
+};
+
+/// The planner names harmex knows: "harmonic", "frontier", "nearest-frontier".
+std::vector<std::string> planner_names();
+
+/// Makes a planner by name; throws InvalidArgument for an unknown name or bad params.
+std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerConfig& config,
+                                      const PlannerParams& params = {});
+
+}  // namespace harmex::plan
