@@ -37,8 +37,8 @@
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
-#include "harmex/plan/make_planner.hpp"
 #include "harmex/io/world_file.hpp"
+#include "harmex/plan/make_planner.hpp"
 
 extern char** environ;
 

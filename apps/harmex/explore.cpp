@@ -11,16 +11,16 @@
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
-#include "harmex/plan/make_planner.hpp"
-#include "harmex/sources/sim_depth_source.hpp"
-#include "harmex/sources/stereo_depth_source.hpp"
-#include "harmex/sources/vo_stereo_source.hpp"
 #include "harmex/io/run_folder.hpp"
 #include "harmex/io/world_file.hpp"
+#include "harmex/plan/make_planner.hpp"
 #include "harmex/sim/depth_camera.hpp"
 #include "harmex/sim/ground_truth.hpp"
 #include "harmex/sim/stereo_camera.hpp"
 #include "harmex/sim/world.hpp"
+#include "harmex/sources/sim_depth_source.hpp"
+#include "harmex/sources/stereo_depth_source.hpp"
+#include "harmex/sources/vo_stereo_source.hpp"
 
 namespace harmex::cli {
 

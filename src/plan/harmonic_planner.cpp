@@ -3,8 +3,8 @@
 #include <chrono>
 #include <string>
 
-#include "harmex/plan/path_utils.hpp"
 #include "harmex/plan/harmonic_plan.hpp"
+#include "harmex/plan/path_utils.hpp"
 
 namespace harmex::plan {
 

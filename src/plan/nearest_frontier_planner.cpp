@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "harmex/core/error.hpp"
-#include "harmex/plan/path_utils.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/astar.hpp"
+#include "harmex/plan/path_utils.hpp"
 
 namespace harmex::plan {
 

@@ -1,6 +1,5 @@
 #include "harmex/plan/planner.hpp"
 
-
 namespace harmex::plan {
 
 const char* to_string(PlanStatus s) {

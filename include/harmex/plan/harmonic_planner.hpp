@@ -5,10 +5,10 @@
 
 #include <optional>
 
-#include "harmex/plan/planner.hpp"
 #include "harmex/field/harmonic_field.hpp"
 #include "harmex/field/solver_params.hpp"
 #include "harmex/field/solver_workspace.hpp"
+#include "harmex/plan/planner.hpp"
 #include "harmex/plan/streamline.hpp"
 
 namespace harmex::plan {

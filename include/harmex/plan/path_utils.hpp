@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "harmex/plan/planner.hpp"
 #include "harmex/map/dense_grid.hpp"
+#include "harmex/plan/planner.hpp"
 
 namespace harmex::plan {
 

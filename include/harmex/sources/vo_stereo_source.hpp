@@ -22,8 +22,8 @@
 #include <random>
 #include <string>
 
-#include "harmex/sources/stereo_depth_source.hpp"
 #include "harmex/sense/visual_odometry.hpp"
+#include "harmex/sources/stereo_depth_source.hpp"
 
 namespace harmex::sources {
 
