@@ -2,6 +2,14 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test program per module: tests/<module>/*.cpp -> harmex_test_<module>.
+#
+# The tests that explore a world to completion (or run the CLI's loop) carry the ctest label
+# `slow`, so `ctest -LE slow` is the inner loop; `make test` runs everything. Per module, a
+# gtest filter (':'-separated patterns) names them.
+set(HARMEX_SLOW_TESTS_explore "Explorer.*Complete*:Explorer.SameSeedSameResult:Explorer.FrontierNoPoseCanClearEndsUnreachable:Explorer.TwoDimensionalModeStaysInThePlane")
+set(HARMEX_SLOW_TESTS_plan "*.ExploresSmallWorldsToCompletion:*.CompletesASmallRoomWithTheExplorer")
+set(HARMEX_SLOW_TESTS_apps "CliExplore.*:ExploreSensor.Stereo*:ExploreSensor.Vo*")
+set(HARMEX_SLOW_TESTS_sources "VoStereoSource.TracksAgainAfterAGapOfBlankFrames")
 set(HARMEX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "The shared real data (octomap, middlebury, euroc)")
 file(GLOB _test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -29,8 +37,19 @@ foreach(_dir ${_test_dirs})
       endif()
       target_link_libraries(harmex_test_${_module} PRIVATE ${_lib} GTest::gtest GTest::gtest_main
                                                            harmex_options)
-      gtest_discover_tests(harmex_test_${_module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
-                           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      if(DEFINED HARMEX_SLOW_TESTS_${_module})
+        # Two discoveries split the program's tests by a gtest filter: the slow ones carry
+        # the label.
+        gtest_discover_tests(harmex_test_${_module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                             TEST_FILTER "-${HARMEX_SLOW_TESTS_${_module}}"
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+        gtest_discover_tests(harmex_test_${_module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                             TEST_FILTER "${HARMEX_SLOW_TESTS_${_module}}"
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slow)
+      else()
+        gtest_discover_tests(harmex_test_${_module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      endif()
     endif()
   endif()
 endforeach()
@@ -39,4 +58,4 @@ endforeach()
 # plot_bench.py, with checks on the PNGs. Debian's python3 (python3-matplotlib, numpy).
 add_test(NAME plot_scripts_selftest
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/selftest_plots.py)
-set_tests_properties(plot_scripts_selftest PROPERTIES TIMEOUT 300)
+set_tests_properties(plot_scripts_selftest PROPERTIES TIMEOUT 300 LABELS slow)
