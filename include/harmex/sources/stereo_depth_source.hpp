@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "harmex/explore/depth_source.hpp"
+#include "harmex/sense/depth_image_tools.hpp"
 #include "harmex/sense/disparity_filter.hpp"
 #include "harmex/sense/matcher_factory.hpp"
 #include "harmex/sense/stereo_rig.hpp"
@@ -91,18 +92,5 @@ class StereoDepthSource : public explore::DepthSource {
   std::vector<double> inverse_ray_norm_;  ///< per integrated pixel, z / range
   sim::StereoFrame last_frame_;
 };
-
-/// Brings a depth image to out_width x out_height. Inverse depth is linear in the pixel
-/// coordinates on a plane, so each output pixel fits a plane to the valid inverse depths of
-/// its block of input pixels and takes the plane's depth on its own (the block's centre)
-/// ray: a median or a mean of depths would not lie on that ray's surface point when the
-/// surface is slanted. NaN when fewer than min_valid_fraction of the block is valid or the
-/// fit misses a pixel by more than max_spread of the centre's inverse depth (invalid stays
-/// invalid; it never averages into a false depth).
-DepthImage downsample_depth(const DepthImage& depth, int out_width, int out_height,
-                            double min_valid_fraction, double max_spread = 0.03);
-
-/// The intrinsics of an image resampled from k's size to width x height (same field of view).
-PinholeIntrinsics scale_intrinsics(const PinholeIntrinsics& k, int width, int height);
 
 }  // namespace harmex::sources
