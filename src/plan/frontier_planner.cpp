@@ -168,16 +168,6 @@ PlanResult FrontierPlanner::plan(const PlanRequest& request) {
   result.path = {request.sensor_position};
   const std::optional<CellIndex> start = ps.cell;
   const FreeSpace& fs = ps.free_space;
-  if (fs.reachable_frontier(grid.linear(*start))) {
-    // Standing on a frontier: stay and look at this cell's unknown neighbours.
-    result.status = PlanStatus::kPath;
-    result.path = stay_path(grid, *start, request.sensor_position);
-    result.target = *start;
-    result.goal_view_direction = into_unknown(grid, *start);
-    result.message = "the sensor's cell is a frontier: looking into it";
-    result.solve_time_s = seconds_since(t0);
-    return result;
-  }
 
   // Hypothesise N poses in the reachable free space and score each (section VII-A).
   std::vector<std::size_t> free_cells;

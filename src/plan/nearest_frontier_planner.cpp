@@ -86,19 +86,12 @@ PlanResult NearestFrontierPlanner::plan(const PlanRequest& request) {
   const CellIndex goal = wave.cells.back();
   result.target = goal;
   result.status = PlanStatus::kPath;
-  if (goal == *start) {
-    // Standing on a frontier: stay and look at this cell's unknown neighbours.
-    result.path = stay_path(grid, goal, request.sensor_position);
-    result.goal_view_direction = into_unknown(grid, goal);
-    result.message = "the sensor's cell is a frontier: looking into it";
-  } else {
-    result.path = waypoints(grid, wave.cells, request.sensor_position);
-    result.ends_in_target = true;
-    result.goal_view_direction = view_direction(grid, goal);
-    std::ostringstream s;
-    s << "nearest frontier cell " << wave.length_m << " m away";
-    result.message = s.str();
-  }
+  result.path = waypoints(grid, wave.cells, request.sensor_position);
+  result.ends_in_target = true;
+  result.goal_view_direction = view_direction(grid, goal);
+  std::ostringstream s;
+  s << "nearest frontier cell " << wave.length_m << " m away";
+  result.message = s.str();
   result.plan_time_s = seconds_since(t1);
   return result;
 }

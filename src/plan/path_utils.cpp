@@ -186,6 +186,16 @@ PlanningStart begin_plan(const PlanRequest& request, const std::string& planner)
     ps.done->status = PlanStatus::kNoFrontier;
     ps.done->message = "no frontier cell is reachable from the sensor (" +
                        std::to_string(ps.free_space.frontier_cells) + " frontier cells elsewhere)";
+    return ps;
+  }
+  if (ps.free_space.reachable_frontier(grid.linear(*start))) {
+    // Standing on a frontier: stay and look at this cell's unknown neighbours.
+    ps.done = PlanResult{};
+    ps.done->status = PlanStatus::kPath;
+    ps.done->path = stay_path(grid, *start, request.sensor_position);
+    ps.done->target = *start;
+    ps.done->goal_view_direction = into_unknown(grid, *start);
+    ps.done->message = "the sensor's cell is a frontier: looking into it";
   }
   return ps;
 }

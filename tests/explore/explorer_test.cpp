@@ -329,7 +329,8 @@ class StraightToFrontierPlanner : public Planner {
   std::string name() const override { return "straight"; }
   PlanResult plan(const PlanRequest& request) override {
     PlanningStart ps = begin_plan(request, name());
-    if (ps.done) return *ps.done;
+    // Plans on even where the sensor stands on a frontier (the start does).
+    if (ps.done && ps.done->status != PlanStatus::kPath) return *ps.done;
     const map::DenseGrid& g = request.grid;
     const Eigen::Vector3d from = request.sensor_position;
     PlanResult r;

@@ -65,8 +65,10 @@ bool path_is_free(const map::DenseGrid& grid, const std::vector<Eigen::Vector3d>
                   std::string* why = nullptr);
 
 /// The opening every grid planner shares: the sensor's cell and its free space, or, in
-/// `done`, the finished result when the sensor is outside the grid or no frontier is
-/// reachable. Throws InvalidArgument (naming `planner`) for a NaN sensor position.
+/// `done`, the finished result when the sensor is outside the grid (kUnreachable), no
+/// frontier is reachable (kNoFrontier), or the sensor stands on a frontier cell (kPath: a
+/// stay_path looking into that cell's unknown neighbours). Throws InvalidArgument (naming
+/// `planner`) for a NaN sensor position.
 struct PlanningStart {
   std::optional<PlanResult> done;
   map::CellIndex cell = map::CellIndex::Zero();
