@@ -29,6 +29,10 @@ const char* to_string(StreamlineStatus status) {
   return "?";
 }
 
+const char* to_string(StreamlineTracer tracer) {
+  return tracer == StreamlineTracer::kFlux ? "flux" : "gradient";
+}
+
 void StreamlineParams::validate() const {
   if (!(step_cells > 0.0 && step_cells <= 0.5)) {
     throw InvalidArgument("streamline.step_cells must be in (0, 0.5], got " +

@@ -45,6 +45,14 @@ void expect_stays_in_free_space(const DenseGrid& g, const Streamline& s) {
   }
 }
 
+// The interpolated-gradient tracer these tests are about (the planner's default is the flux
+// tracer, tests/plan/flux_streamline_test.cpp).
+StreamlineParams gradient_tracer() {
+  StreamlineParams p;
+  p.tracer = StreamlineTracer::kGradient;
+  return p;
+}
+
 bool is_frontier_cell(const DenseGrid& g, const CellIndex& c) { return map::is_frontier(g, c); }
 
 TEST(Streamline, ReachesTheFrontierSmoothlyAndLooksIntoTheUnknown) {
@@ -52,7 +60,7 @@ TEST(Streamline, ReachesTheFrontierSmoothlyAndLooksIntoTheUnknown) {
   DenseGrid g({40, 30, 1}, Eigen::Vector3d(-2.0, 1.0, 0.0), 0.1, CellState::kFree);
   testing::fill_box(g, {39, 5, 0}, {39, 24, 0}, CellState::kUnknown);
   const Eigen::Vector3d start = g.center(CellIndex(5, 8, 0)) + Eigen::Vector3d(0.013, 0.021, 0);
-  const HarmonicPlan plan = plan_harmonic_path(g, start, converged());
+  const HarmonicPlan plan = plan_harmonic_path(g, start, converged(), gradient_tracer());
   const Streamline& s = plan.streamline;
   ASSERT_TRUE(s.reached_frontier) << s.message;
   EXPECT_EQ(s.status, StreamlineStatus::kReachedFrontier);
@@ -86,7 +94,7 @@ TEST(Streamline, RandomWorldsEndInAFrontierWithoutEnteringOccupiedOrUnknownCells
     field::make_exploration_problem(g, *sc, &st);
     if (st.frontier_cells == 0) continue;
     ++tested;
-    const HarmonicPlan plan = plan_harmonic_path(g, g.center(*sc), converged());
+    const HarmonicPlan plan = plan_harmonic_path(g, g.center(*sc), converged(), gradient_tracer());
     const Streamline& s = plan.streamline;
     ASSERT_TRUE(s.reached_frontier) << "seed " << seed << ": " << s.message;
     EXPECT_TRUE(is_frontier_cell(g, s.target_cell)) << "seed " << seed;
@@ -100,7 +108,8 @@ TEST(Streamline, RandomWorldsEndInAFrontierWithoutEnteringOccupiedOrUnknownCells
 
 TEST(Streamline, FollowsALongWindingCorridorPastItsSideRooms) {
   const testing::Corridor c = testing::winding_corridor();
-  const HarmonicPlan plan = plan_harmonic_path(c.grid, c.grid.center(c.sensor), converged());
+  const HarmonicPlan plan =
+      plan_harmonic_path(c.grid, c.grid.center(c.sensor), converged(), gradient_tracer());
   const Streamline& s = plan.streamline;
   ASSERT_TRUE(s.reached_frontier) << s.message;
   EXPECT_EQ(plan.total_fallbacks, 0);
@@ -143,7 +152,7 @@ TEST(Streamline, SlidesAlongAFloorAndIntoAnEdgeWithoutCrossingTheMirrorPlanes) {
   testing::fill_box(g, {39, 1, 1}, {39, 2, 2}, CellState::kUnknown);   // ... with a low gap
   const Eigen::Vector3d start(1.1, 0.22, 0.22);
   ASSERT_FALSE(inside_mirror_planes(g, start));
-  const HarmonicPlan plan = plan_harmonic_path(g, start, converged());
+  const HarmonicPlan plan = plan_harmonic_path(g, start, converged(), gradient_tracer());
   const Streamline& s = plan.streamline;
   ASSERT_TRUE(s.reached_frontier) << s.message;
   EXPECT_EQ(plan.total_fallbacks, 0);

@@ -31,7 +31,16 @@ enum class StreamlineStatus {
 
 const char* to_string(StreamlineStatus status);
 
+/// How the streamline is drawn from the field.
+enum class StreamlineTracer {
+  kFlux,      ///< through the cell-face fluxes (flux_streamline.hpp), exact per cell
+  kGradient,  ///< RK4 on the interpolated gradient with walls mirrored (the older tracer)
+};
+
+const char* to_string(StreamlineTracer tracer);
+
 struct StreamlineParams {
+  StreamlineTracer tracer = StreamlineTracer::kFlux;
   /// RK4 step as a fraction of a cell edge, in (0, 0.5].
   double step_cells = 0.5;
   /// A stall when h |grad phi| / max |phi| over the interpolation cells falls below this:
@@ -72,7 +81,10 @@ struct Streamline {
   /// stencil's walls run through the centres of the cells beside them, so a path along a
   /// wall meets that point); normal on a converged field.
   int corner_turns = 0;
-  int steps = 0;
+  /// Flux tracer: particles moved off a stagnation plane by a tie-break (a start at the
+  /// centre of a symmetric cell), by 1e-9 of a cell; not a fallback.
+  int ties = 0;
+  int steps = 0;  ///< steps (RK4), or cells traced (flux)
   /// Diagnostics: the smallest phi and relative gradient met along the continuous path.
   double min_phi = 1.0;
   double min_relative_gradient = 1.0;
