@@ -42,6 +42,16 @@ PATH_CMAP = mcolors.LinearSegmentedColormap.from_list(
 # Occupied cells: white (none in the column) to mid grey (a wall seen edge-on).
 OCC_CMAP = mcolors.LinearSegmentedColormap.from_list("harmex_occ", ["#ffffff", "#8c8c8c"])
 
+# Cell states in a field snapshot's state csv, and their colours in the field figures
+# (plot_run.py; the frontier red of the paper's Fig. 2(c)).
+UNKNOWN, FREE, OCCUPIED, FRONTIER = 0, 1, 2, 3
+STATE_COLOURS = {
+    UNKNOWN: "#ececf2",
+    FREE: "#ffffff",
+    OCCUPIED: "#8c8c8c",
+    FRONTIER: "#e31a1c",
+}
+
 START_STYLE = dict(marker="o", markersize=10, markerfacecolor="#2ca02c", markeredgecolor="k",
                    markeredgewidth=1.2, linestyle="none", zorder=6)
 END_STYLE = dict(marker="s", markersize=9, markerfacecolor="#d62728", markeredgecolor="k",

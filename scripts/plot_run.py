@@ -25,6 +25,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import harmex_plotlib as hp  # noqa: E402
+from harmex_plotlib import FREE, FRONTIER, OCCUPIED, STATE_COLOURS, UNKNOWN  # noqa: E402
 import matplotlib.colors as mcolors  # noqa: E402
 import matplotlib.patheffects as pe  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
@@ -36,14 +37,6 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 PROG = "plot_run.py"
 USAGE = "plot_run.py RUN [--dpi N]"
 
-# Cell states in the snapshot state csv.
-UNKNOWN, FREE, OCCUPIED, FRONTIER = 0, 1, 2, 3
-STATE_COLOURS = {
-    UNKNOWN: "#ececf2",
-    FREE: "#ffffff",
-    OCCUPIED: "#8c8c8c",
-    FRONTIER: "#e31a1c",
-}
 HATCH_COLOUR = "#c4c4d0"
 STREAMLINE_COLOUR = "#ff9f1c"
 # Arrow colours: viridis without its pale yellow end.
@@ -201,7 +194,7 @@ def plot_coverage(run_dir, metrics):
         ax.set_axisbelow(True)
         if "frontier_cells" in trace:
             tw = ax.twinx()
-            handles += tw.plot(x, trace["frontier_cells"], color="#e31a1c", lw=1.6,
+            handles += tw.plot(x, trace["frontier_cells"], color=STATE_COLOURS[FRONTIER], lw=1.6,
                                label="frontier cells", **mk)
             fmax = np.nanmax(trace["frontier_cells"]) if len(x) else 0
             tw.set_ylim(0, max(1.0, 1.08 * fmax if math.isfinite(fmax) else 1.0))

@@ -35,8 +35,16 @@ foreach(_dir ${_test_dirs})
   endif()
 endforeach()
 
-# The plot scripts' self-test: synthetic run and bench folders through plot_run.py and
-# plot_bench.py, with checks on the PNGs. Debian's python3 (python3-matplotlib, numpy).
+# The CLI's parts that need no subcommand around them (the bench's command lines, the
+# process pool) are compiled into the CLI tests as well, which call them directly.
+target_sources(harmex_test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/harmex/bench_command_line.cpp
+                                        ${PROJECT_SOURCE_DIR}/apps/harmex/process_pool.cpp)
+target_include_directories(harmex_test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/harmex)
+
+# The plot scripts' self-test: `harmex explore` and a small `harmex bench` on tiny worlds,
+# their folders through scripts/plot_run.py and plot_bench.py, with checks on the PNGs.
+# Debian's python3 (python3-matplotlib, numpy).
 add_test(NAME plot_scripts_selftest
-         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/selftest_plots.py)
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plots/selftest_plots.py
+                 $<TARGET_FILE:harmex_cli> ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(plot_scripts_selftest PROPERTIES TIMEOUT 300)

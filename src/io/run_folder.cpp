@@ -5,9 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "harmex/core/error.hpp"
+#include "harmex/io/metrics_keys.hpp"
 
 namespace harmex::io {
 
@@ -84,38 +87,45 @@ void write_snapshot(const fs::path& dir, const explore::Snapshot& s, const std::
 }  // namespace
 
 nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResult& r) {
-  return {{"world", info.world},
-          {"world_file", info.world_file},
-          {"planner", info.planner},
-          {"seed", info.seed},
-          {"mode", info.mode},
-          {"sensor", info.sensor},
-          {"termination", explore::to_string(r.termination)},
-          {"termination_message", r.message},
-          {"path_length_m", r.path_length_m},
-          {"scans", r.scans},
-          {"replans", r.replans},
-          {"integration_ops", r.integration_ops},
-          {"planning_ops", r.planning_ops},
-          {"explored_surface_fraction", r.explored_surface_fraction},
-          {"explored_volume_fraction", r.explored_volume_fraction},
-          {"frontier_cells_left", r.frontier_cells_left},
-          {"unreachable_frontier_cells", r.unreachable_frontier_cells},
-          {"fallbacks", r.fallbacks},
-          {"pose", info.pose},
-          {"ate_m", r.ate_m},
-          {"drift_percent", r.drift_percent},
-          {"pose_failures", r.pose_failures},
-          {"relocations", r.relocations},
-          {"resolution_m", info.resolution_m},
-          {"bounds", {{"min", vec3(info.bounds.min())}, {"max", vec3(info.bounds.max())}}},
-          {"time_s",
-           {{"sense", r.time_s.sense},
-            {"integrate", r.time_s.integrate},
-            {"grid", r.time_s.grid},
-            {"solve", r.time_s.solve},
-            {"plan", r.time_s.plan},
-            {"total", r.time_s.total}}}};
+  namespace k = metrics_keys;
+  nlohmann::json m = nlohmann::json::object();
+  auto put = [&m](const MetricsKey& key, nlohmann::json value) {
+    nlohmann::json& at = key.parent.empty() ? m : m[std::string(key.parent)];
+    at[std::string(key.name)] = std::move(value);
+  };
+  put(k::kWorld, info.world);
+  put(k::kWorldFile, info.world_file);
+  put(k::kPlanner, info.planner);
+  put(k::kSeed, info.seed);
+  put(k::kMode, info.mode);
+  put(k::kSensor, info.sensor);
+  put(k::kPose, info.pose);
+  put(k::kResolutionM, info.resolution_m);
+  put(k::kBoundsMin, vec3(info.bounds.min()));
+  put(k::kBoundsMax, vec3(info.bounds.max()));
+  put(k::kTermination, explore::to_string(r.termination));
+  put(k::kTerminationMessage, r.message);
+  put(k::kPathLengthM, r.path_length_m);
+  put(k::kScans, r.scans);
+  put(k::kReplans, r.replans);
+  put(k::kIntegrationOps, r.integration_ops);
+  put(k::kPlanningOps, r.planning_ops);
+  put(k::kExploredSurfaceFraction, r.explored_surface_fraction);
+  put(k::kExploredVolumeFraction, r.explored_volume_fraction);
+  put(k::kFrontierCellsLeft, r.frontier_cells_left);
+  put(k::kUnreachableFrontierCells, r.unreachable_frontier_cells);
+  put(k::kFallbacks, r.fallbacks);
+  put(k::kAteM, r.ate_m);
+  put(k::kDriftPercent, r.drift_percent);
+  put(k::kPoseFailures, r.pose_failures);
+  put(k::kRelocations, r.relocations);
+  put(k::kTimeSense, r.time_s.sense);
+  put(k::kTimeIntegrate, r.time_s.integrate);
+  put(k::kTimeGrid, r.time_s.grid);
+  put(k::kTimeSolve, r.time_s.solve);
+  put(k::kTimePlan, r.time_s.plan);
+  put(k::kTimeTotal, r.time_s.total);
+  return m;
 }
 
 void write_run_folder(const std::string& dir_name, const RunInfo& info,

@@ -1,0 +1,36 @@
+// The `harmex explore` command line of one bench run: what `harmex bench` spawns for each
+// world x planner x seed. A pure function, so tests check the lines without running them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace harmex::cli {
+
+/// What the bench passes to every explore run, besides the run's own world, planner, seed
+/// and folder.
+struct ExploreSettings {
+  int max_scans = 0;              ///< --max-scans; 0: explore's default
+  bool mode_2d = false;           ///< --2d
+  std::string config;             ///< --config FILE, verbatim; empty: none
+  std::vector<std::string> sets;  ///< one --set KEY=VALUE each, verbatim, in this order
+
+  /// Throws InvalidArgument (exit 2, before anything runs) for a --set value that is not
+  /// KEY=VALUE with a non-empty KEY.
+  void validate() const;
+};
+
+/// One run of the bench.
+struct ExploreRun {
+  std::string world_file;
+  std::string planner;
+  int seed = 0;
+  std::string out_dir;
+};
+
+/// argv of the run: exe explore --world ... --quiet, then --max-scans and --2d if set, then
+/// --config FILE and the --set values last, so they apply over everything before them.
+std::vector<std::string> explore_command_line(const std::string& exe, const ExploreRun& run,
+                                              const ExploreSettings& settings);
+
+}  // namespace harmex::cli
