@@ -131,10 +131,14 @@ class Run {
   map::DenseGrid boundaries();
   /// Solve and Plan path from where planning starts.
   plan::PlanResult plan_path(const map::DenseGrid& grid);
-  /// Ends the run if the plan or a limit says so; else records the scan and returns false.
-  bool terminated(const plan::PlanResult& plan);
-  /// Keeps the course while it stays good, else takes the plan's.
-  void keep_or_replace_course(const map::DenseGrid& grid, const plan::PlanResult& plan);
+  /// Ends the run if the plan (none while the course is kept) or a limit says so; else
+  /// records the scan and returns false.
+  bool terminated(const std::optional<plan::PlanResult>& plan);
+  /// True while the course stays good (ExplorerParams::plan_on_course: it is kept without
+  /// planning); a course caught in a corner counts as an arrival and is dropped.
+  bool keep_course(const map::DenseGrid& grid);
+  /// Takes the plan's course.
+  void take_course(const map::DenseGrid& grid, const plan::PlanResult& plan);
   /// Move: walks the course to the next scan pose and chooses where to look there.
   void move_along_course(const map::DenseGrid& grid);
 
@@ -142,7 +146,10 @@ class Run {
 
  private:
   std::optional<std::pair<Termination, std::string>> termination(
-      const plan::PlanResult& plan) const;
+      const std::optional<plan::PlanResult>& plan) const;
+  std::optional<std::pair<Termination, std::string>> limit_reached() const;
+  void record_kept_course();
+  TraceRow scan_row() const;
   void finish(Termination t, std::string message);
   Eigen::Vector3d walk_camera(const Walk& w);
   Eigen::Vector3d look_direction(const map::DenseGrid& grid, const Walk& w,
@@ -165,6 +172,7 @@ class Run {
   GiveUpPolicy give_up_;
   std::optional<Course> course_;
   TraceRow row_;
+  double grid_time_s_ = 0.0;  ///< this scan's Boundaries
 };
 
 Run::Run(const ExplorerParams& params, DepthSource& sensor, plan::Planner& planner,
@@ -222,7 +230,8 @@ map::DenseGrid Run::boundaries() {
   give_up_.apply(grid);
   r_.frontier_cells_left = map::frontier_cells(grid).size();
   r_.unreachable_frontier_cells = give_up_.given_up_cells();
-  r_.time_s.grid += seconds_since(t0);
+  grid_time_s_ = seconds_since(t0);
+  r_.time_s.grid += grid_time_s_;
   return grid;
 }
 
@@ -234,16 +243,15 @@ plan::PlanResult Run::plan_path(const map::DenseGrid& grid) {
   r_.fallbacks += planned.fallbacks;
   r_.time_s.solve += planned.solve_time_s;
   r_.time_s.plan += planned.plan_time_s;
-  row_ = TraceRow{r_.scans,
-                  r_.path_length_m,
-                  r_.frontier_cells_left,
-                  r_.explored_surface_fraction,
-                  r_.explored_volume_fraction,
-                  planned.solve_iterations,
-                  planned.solve_time_s,
-                  planned.planning_ops,
-                  r_.integration_ops,
-                  planned.fallbacks};
+  r_.solves += planned.solves;
+  row_ = scan_row();
+  row_.planned = true;
+  row_.solves = planned.solves;
+  row_.solve_iterations = planned.solve_iterations;
+  row_.solve_time_s = planned.solve_time_s;
+  row_.plan_time_s = planned.plan_time_s;
+  row_.planning_ops = planned.planning_ops;
+  row_.fallbacks = planned.fallbacks;
   if (params_.snapshot_every > 0 && (r_.scans - 1) % params_.snapshot_every == 0) {
     r_.snapshots.push_back(take_snapshot(r_.scans, grid, here_, planner_, planned.path));
   }
@@ -251,7 +259,9 @@ plan::PlanResult Run::plan_path(const map::DenseGrid& grid) {
 }
 
 std::optional<std::pair<Termination, std::string>> Run::termination(
-    const plan::PlanResult& plan) const {
+    const std::optional<plan::PlanResult>& planned) const {
+  if (!planned) return limit_reached();
+  const plan::PlanResult& plan = *planned;
   const std::size_t given_up = give_up_.given_up_cells();
   if (plan.status == plan::PlanStatus::kNoFrontier && given_up > 0) {
     return std::pair{Termination::kUnreachableFrontiers,
@@ -272,6 +282,10 @@ std::optional<std::pair<Termination, std::string>> Run::termination(
     return std::pair{Termination::kUnreachableFrontiers,
                      "frontiers remain but none can be reached: " + plan.message};
   }
+  return limit_reached();
+}
+
+std::optional<std::pair<Termination, std::string>> Run::limit_reached() const {
   if (r_.scans >= params_.max_scans) {
     return std::pair{Termination::kMaxScans,
                      "stopped after " + std::to_string(r_.scans) + " scans"};
@@ -282,9 +296,10 @@ std::optional<std::pair<Termination, std::string>> Run::termination(
   return std::nullopt;
 }
 
-bool Run::terminated(const plan::PlanResult& plan) {
+bool Run::terminated(const std::optional<plan::PlanResult>& plan) {
+  if (!plan) record_kept_course();
   if (auto t = termination(plan)) {
-    if (plan.status == plan::PlanStatus::kUnreachable) {
+    if (plan && plan->status == plan::PlanStatus::kUnreachable) {
       r_.unreachable_frontier_cells = r_.frontier_cells_left;
     }
     finish(t->first, std::move(t->second));
@@ -308,12 +323,39 @@ void Run::finish(Termination t, std::string message) {
   if (progress_) progress_(r_);
 }
 
-void Run::keep_or_replace_course(const map::DenseGrid& grid, const plan::PlanResult& plan) {
+// The trace row of this scan: what the scan saw and what building the grid took.
+TraceRow Run::scan_row() const {
+  TraceRow row;
+  row.scan = r_.scans;
+  row.length_m = r_.path_length_m;
+  row.frontier_cells = r_.frontier_cells_left;
+  row.surface_fraction = r_.explored_surface_fraction;
+  row.volume_fraction = r_.explored_volume_fraction;
+  row.integration_ops = r_.integration_ops;
+  row.grid_time_s = grid_time_s_;
+  return row;
+}
+
+// A scan on a kept course: no plan, so its trace row says only what the scan saw.
+void Run::record_kept_course() {
+  ++r_.plans_skipped;
+  row_ = scan_row();
+}
+
+bool Run::keep_course(const map::DenseGrid& grid) {
   const bool stuck = give_up_.stuck(here_, course_.has_value(), grid.cell_m());
   if (stuck && course_->target) give_up_.record_arrival(grid, *course_->target);
   // A kept course continues from where planning starts now.
   if (course_ && !course_->path.empty()) course_->path.front() = here_;
-  if (!stuck && course_ && course_->still_good(grid)) return;
+  if (stuck || !course_ || !course_->still_good(grid)) {
+    course_.reset();
+    return false;
+  }
+  return !params_.plan_on_course;
+}
+
+void Run::take_course(const map::DenseGrid& grid, const plan::PlanResult& plan) {
+  if (course_) return;  // still good: planned on it only to measure (plan_on_course)
   course_ = Course::from_plan(plan, grid);
   if (plan.ends_in_target && course_->aim && params_.view_standoff_m > 0.0) {
     // Halved after each arrival that left the target a frontier (ExplorerParams).
@@ -418,9 +460,11 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
   while (true) {
     run.scan_and_integrate();
     const map::DenseGrid grid = run.boundaries();
-    const plan::PlanResult planned = run.plan_path(grid);
+    // Solve and Plan path only when the plan can change: not while the course is good.
+    std::optional<plan::PlanResult> planned;
+    if (!run.keep_course(grid)) planned = run.plan_path(grid);
     if (run.terminated(planned)) return run.take_result();
-    run.keep_or_replace_course(grid, planned);
+    if (planned) run.take_course(grid, *planned);
     run.move_along_course(grid);
   }
 }

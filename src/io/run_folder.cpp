@@ -108,6 +108,8 @@ nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResul
   put(k::kPathLengthM, r.path_length_m);
   put(k::kScans, r.scans);
   put(k::kReplans, r.replans);
+  put(k::kPlansSkipped, r.plans_skipped);
+  put(k::kSolves, r.solves);
   put(k::kIntegrationOps, r.integration_ops);
   put(k::kPlanningOps, r.planning_ops);
   put(k::kExploredSurfaceFraction, r.explored_surface_fraction);
@@ -156,11 +158,14 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
     const fs::path p = dir / "trace.csv";
     auto out = open_out(p);
     out << "scan,length_m,frontier_cells,surface_fraction,volume_fraction,solve_iterations,"
-           "solve_time_s,planning_ops,integration_ops,fallbacks\n";
+           "solve_time_s,planning_ops,integration_ops,fallbacks,planned,solves,grid_time_s,"
+           "plan_time_s\n";
     for (const auto& t : r.trace) {
       out << t.scan << ',' << t.length_m << ',' << t.frontier_cells << ',' << t.surface_fraction
           << ',' << t.volume_fraction << ',' << t.solve_iterations << ',' << t.solve_time_s << ','
-          << t.planning_ops << ',' << t.integration_ops << ',' << t.fallbacks << '\n';
+          << t.planning_ops << ',' << t.integration_ops << ',' << t.fallbacks << ','
+          << (t.planned ? 1 : 0) << ',' << t.solves << ',' << t.grid_time_s << ',' << t.plan_time_s
+          << '\n';
     }
     check_written(out, p);
   }

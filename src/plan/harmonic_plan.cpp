@@ -77,7 +77,9 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
                           ? trace_flux_streamline(grid, plan.field, sensor_position,
                                                   field::NeumannForm::kMirror, streamline)
                           : follow_streamline(grid, plan.field, sensor_position, streamline);
-    plan.total_fallbacks += plan.streamline.fallbacks;
+    // Every step not taken through the flux counts: the guards' discrete steps, and the
+    // gradient tracer's corner turns.
+    plan.total_fallbacks += plan.streamline.fallbacks + plan.streamline.corner_turns;
     if (plan.streamline.reached_frontier || attempt == streamline.max_tightenings) break;
     params = tighten(params, streamline.tighten_factor);
     retry_start = plan.field;

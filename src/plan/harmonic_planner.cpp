@@ -36,6 +36,7 @@ PlanResult HarmonicPlanner::plan(const PlanRequest& request) {
 
   result.planning_ops = hp.voxel_updates;
   result.fallbacks = hp.total_fallbacks;
+  result.solves = hp.solves;
   result.solve_iterations = hp.summary.iterations;
   result.solve_time_s = std::min(hp.summary.time_s * hp.solves, total_s);
   result.plan_time_s = std::max(total_s - result.solve_time_s, 0.0);

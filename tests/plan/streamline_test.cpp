@@ -98,7 +98,9 @@ TEST(Streamline, RandomWorldsEndInAFrontierWithoutEnteringOccupiedOrUnknownCells
     const Streamline& s = plan.streamline;
     ASSERT_TRUE(s.reached_frontier) << "seed " << seed << ": " << s.message;
     EXPECT_TRUE(is_frontier_cell(g, s.target_cell)) << "seed " << seed;
-    EXPECT_EQ(plan.total_fallbacks, 0) << "seed " << seed;
+    // No guard fired (total_fallbacks also counts this tracer's corner turns).
+    EXPECT_EQ(s.fallbacks, 0) << "seed " << seed;
+    EXPECT_EQ(plan.total_fallbacks, s.corner_turns) << "seed " << seed;
     EXPECT_EQ(plan.solves, 1);
     expect_stays_in_free_space(g, s);
     // The path descends: phi at the end is below phi at the start.
@@ -112,7 +114,8 @@ TEST(Streamline, FollowsALongWindingCorridorPastItsSideRooms) {
       plan_harmonic_path(c.grid, c.grid.center(c.sensor), converged(), gradient_tracer());
   const Streamline& s = plan.streamline;
   ASSERT_TRUE(s.reached_frontier) << s.message;
-  EXPECT_EQ(plan.total_fallbacks, 0);
+  EXPECT_EQ(s.fallbacks, 0);
+  EXPECT_EQ(plan.total_fallbacks, s.corner_turns);
   EXPECT_GE(s.length_m, 1000.0 * c.grid.cell_m());
   EXPECT_LE((s.target_cell - c.far_end).cwiseAbs().maxCoeff(), 1);
   expect_stays_in_free_space(c.grid, s);

@@ -53,7 +53,11 @@ struct TraceRow {
   double solve_time_s = 0.0;
   std::uint64_t planning_ops = 0;
   std::uint64_t integration_ops = 0;
-  int fallbacks = 0;  ///< streamline fallbacks of this scan's plan
+  int fallbacks = 0;         ///< streamline fallbacks of this scan's plan
+  bool planned = false;      ///< a plan was made (not a scan on a kept course)
+  int solves = 0;            ///< field solves of this scan's plan (harmonic)
+  double grid_time_s = 0.0;  ///< Boundaries: building the planning grid
+  double plan_time_s = 0.0;  ///< the streamline or path search of this scan's plan
 };
 
 /// A horizontal slice through the planning grid at a scan, for the field figure (Fig. 2c).
@@ -85,7 +89,9 @@ struct ExplorationResult {
   std::string message;
   double path_length_m = 0.0;
   int scans = 0;
-  int replans = 0;
+  int replans = 0;        ///< plans made (a solve each, for the harmonic planner)
+  int plans_skipped = 0;  ///< scans on a course still good, where no plan was made
+  int solves = 0;         ///< field solves over all plans (harmonic; tightenings included)
   std::uint64_t integration_ops = 0;
   std::uint64_t planning_ops = 0;
   double explored_surface_fraction = 0.0;

@@ -41,7 +41,12 @@ struct ExplorerParams {
   double relocate_radius_m = 0.6;  ///< an estimated pose that drifted into a wall or unknown
                                    ///< cell of the map plans from the nearest free cell
                                    ///< within this distance (0: never)
-  int snapshot_every = 0;          ///< keep a field snapshot every K scans (0: none)
+  /// Plan (and, for the harmonic planner, solve) at every scan, also while the course is
+  /// still good and will be kept. Off: a scan on a good course makes no plan (counted in
+  /// ExplorationResult::plans_skipped): the plan would be thrown away. On reproduces the
+  /// loop that planned at every scan (its planning ops and the warm starts it gave).
+  bool plan_on_course = false;
+  int snapshot_every = 0;  ///< keep a field snapshot every K scans (0: none)
   void validate() const;
 };
 

@@ -40,6 +40,8 @@ inline constexpr MetricsKey kTerminationMessage{"termination_message"};
 inline constexpr MetricsKey kPathLengthM{"path_length_m"};
 inline constexpr MetricsKey kScans{"scans"};
 inline constexpr MetricsKey kReplans{"replans"};
+inline constexpr MetricsKey kPlansSkipped{"plans_skipped"};
+inline constexpr MetricsKey kSolves{"solves"};
 inline constexpr MetricsKey kIntegrationOps{"integration_ops"};
 inline constexpr MetricsKey kPlanningOps{"planning_ops"};
 inline constexpr MetricsKey kExploredSurfaceFraction{"explored_surface_fraction"};
@@ -64,10 +66,10 @@ inline constexpr std::array kAll = {
     kWorld, kWorldFile, kPlanner, kSeed, kMode, kSensor, kPose, kResolutionM, kBoundsMin,
     kBoundsMax,
     // What the explorer measured.
-    kTermination, kTerminationMessage, kPathLengthM, kScans, kReplans, kIntegrationOps,
-    kPlanningOps, kExploredSurfaceFraction, kExploredVolumeFraction, kFrontierCellsLeft,
-    kUnreachableFrontierCells, kFallbacks, kAteM, kDriftPercent, kPoseFailures, kRelocations,
-    kTimeSense, kTimeIntegrate, kTimeGrid, kTimeSolve, kTimePlan, kTimeTotal};
+    kTermination, kTerminationMessage, kPathLengthM, kScans, kReplans, kPlansSkipped, kSolves,
+    kIntegrationOps, kPlanningOps, kExploredSurfaceFraction, kExploredVolumeFraction,
+    kFrontierCellsLeft, kUnreachableFrontierCells, kFallbacks, kAteM, kDriftPercent, kPoseFailures,
+    kRelocations, kTimeSense, kTimeIntegrate, kTimeGrid, kTimeSolve, kTimePlan, kTimeTotal};
 
 /// The columns runs.csv leads with, in the order a reader wants them; the run's other keys
 /// follow in the file's order.

@@ -20,7 +20,9 @@ struct HarmonicPlan {
   Streamline streamline;        ///< from the last solve's field
   field::HarmonicField field;   ///< the last field: pass it back as the next warm start
   int solves = 0;               ///< 1 + the tightened re-solves
-  int total_fallbacks = 0;      ///< streamline fallbacks over all attempts
+  /// Steps not taken through the flux over all attempts: guard fallbacks, plus the gradient
+  /// tracer's corner turns.
+  int total_fallbacks = 0;
   double total_work_units = 0.0;
   std::uint64_t voxel_updates = 0;  ///< all solves: the paper's planning ops
   double time_s = 0.0;

@@ -48,6 +48,7 @@ struct PlanResult {
   bool ends_in_target = false;
   std::uint64_t planning_ops = 0;  ///< solver voxel updates, or rays cast, plus expansions
   int fallbacks = 0;               ///< streamline guard fallbacks (harmonic only)
+  int solves = 0;                  ///< field solves made (harmonic: 1 + tightened re-solves)
   int solve_iterations = 0;
   double solve_time_s = 0.0;  ///< the field solve (harmonic) or pose scoring (frontier)
   double plan_time_s = 0.0;   ///< path extraction (streamline, A*)
