@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
 
-#include "harmex/core/error.hpp"
 #include "harmex/map/frontier.hpp"
 
 namespace harmex::field {
@@ -28,48 +26,15 @@ const char* to_string(CellRole role) {
 
 HarmonicField::HarmonicField(const Eigen::Vector3i& dims, const Eigen::Vector3d& origin_m,
                              double cell_m)
-    : dims_(dims), origin_m_(origin_m), cell_m_(cell_m) {
-  if ((dims.array() <= 0).any()) throw InvalidArgument("HarmonicField: dims must be positive");
-  if (!(std::isfinite(cell_m) && cell_m > 0.0)) {
-    throw InvalidArgument("HarmonicField: cell size must be positive, got " +
-                          std::to_string(cell_m));
-  }
-  if (!origin_m.allFinite()) throw InvalidArgument("HarmonicField: origin has a NaN");
-  const std::size_t n = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
-  roles_.assign(n, CellRole::kUnknown);
-  phi_.assign(n, 0.0);
-}
+    : GridGeometry(dims, origin_m, cell_m), roles_(size(), CellRole::kUnknown), phi_(size(), 0.0) {}
 
 HarmonicField::HarmonicField(const map::DenseGrid& grid)
     : HarmonicField(grid.dims(), grid.origin_m(), grid.cell_m()) {}
 
 void HarmonicField::reset(const map::DenseGrid& grid) {
-  dims_ = grid.dims();
-  origin_m_ = grid.origin_m();
-  cell_m_ = grid.cell_m();
+  static_cast<map::GridGeometry&>(*this) = grid.geometry();
   roles_.assign(grid.size(), CellRole::kUnknown);
   phi_.assign(grid.size(), 0.0);
-}
-
-bool HarmonicField::same_geometry(const map::DenseGrid& grid) const {
-  return dims_ == grid.dims() && cell_m_ == grid.cell_m() &&
-         (origin_m_ - grid.origin_m()).cwiseAbs().maxCoeff() <= 1e-9 * cell_m_;
-}
-
-map::CellIndex HarmonicField::unlinear(std::size_t i) const {
-  const auto nx = static_cast<std::size_t>(dims_.x());
-  const auto ny = static_cast<std::size_t>(dims_.y());
-  return {static_cast<int>(i % nx), static_cast<int>((i / nx) % ny),
-          static_cast<int>(i / (nx * ny))};
-}
-
-std::optional<map::CellIndex> HarmonicField::cell_of(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d f = (p - origin_m_) / cell_m_;
-  if (!f.allFinite()) return std::nullopt;
-  const map::CellIndex c(static_cast<int>(std::floor(f.x())), static_cast<int>(std::floor(f.y())),
-                         static_cast<int>(std::floor(f.z())));
-  if (!contains(c)) return std::nullopt;
-  return c;
 }
 
 void HarmonicField::set(const map::CellIndex& c, CellRole role, double phi) {
@@ -117,11 +82,11 @@ Eigen::Vector3d HarmonicField::cell_gradient(const map::CellIndex& c) const {
     const bool hp = in_domain(rp);
     const bool hm = in_domain(rm);
     if (hp && hm) {
-      g[a] = (phi(p) - phi(m)) / (2.0 * cell_m_);
+      g[a] = (phi(p) - phi(m)) / (2.0 * cell_m());
     } else if (hp && rm == CellRole::kUnknown) {
-      g[a] = (phi(p) - v) / cell_m_;  // open toward unknown space: one-sided
+      g[a] = (phi(p) - v) / cell_m();  // open toward unknown space: one-sided
     } else if (hm && rp == CellRole::kUnknown) {
-      g[a] = (v - phi(m)) / cell_m_;
+      g[a] = (v - phi(m)) / cell_m();
     }
     // Otherwise a wall on one side mirrors the other (Eq. (9)): zero normal derivative.
   }
@@ -139,11 +104,9 @@ struct Block {
 };
 
 bool make_block(const HarmonicField& f, const Eigen::Vector3d& p, Block& b) {
-  const Eigen::Vector3d u = (p - f.origin_m()) / f.cell_m();
-  if (!u.allFinite()) return false;
-  const map::CellIndex own(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
-                           static_cast<int>(std::floor(u.z())));
-  if (!f.contains(own) || !in_domain(f.role(own))) return false;
+  const Eigen::Vector3d u = f.grid_units(p);
+  const std::optional<map::CellIndex> own = f.cell_at_units(u);
+  if (!own || !in_domain(f.role(*own))) return false;
   Eigen::Vector3d t;
   for (int a = 0; a < 3; ++a) {
     const double s = u[a] - 0.5;
@@ -167,7 +130,7 @@ bool make_block(const HarmonicField& f, const Eigen::Vector3d& p, Block& b) {
   }
   // Flood from p's own corner through face-adjacent corners (one bit apart), so a cell across
   // a wall's edge or corner does not leak into the interpolation.
-  const map::CellIndex d = own - b.base;
+  const map::CellIndex d = *own - b.base;
   const int start = d.x() | (d.y() << 1) | (d.z() << 2);
   int stack[8];
   int top = 0;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "harmex/core/error.hpp"
@@ -13,31 +12,7 @@ namespace harmex::map {
 
 DenseGrid::DenseGrid(const Eigen::Vector3i& dims, const Eigen::Vector3d& origin_m, double cell_m,
                      CellState fill)
-    : dims_(dims), origin_m_(origin_m), cell_m_(cell_m) {
-  if ((dims.array() <= 0).any()) {
-    throw InvalidArgument("DenseGrid: dimensions must be positive");
-  }
-  if (!(std::isfinite(cell_m) && cell_m > 0.0)) {
-    throw InvalidArgument("DenseGrid: cell size must be positive, got " + std::to_string(cell_m));
-  }
-  if (!origin_m.allFinite()) throw InvalidArgument("DenseGrid: origin has a NaN");
-  cells_.assign(static_cast<std::size_t>(dims.x()) * dims.y() * dims.z(), fill);
-}
-
-CellIndex DenseGrid::unlinear(std::size_t i) const {
-  const auto nx = static_cast<std::size_t>(dims_.x());
-  const auto ny = static_cast<std::size_t>(dims_.y());
-  return {static_cast<int>(i % nx), static_cast<int>((i / nx) % ny),
-          static_cast<int>(i / (nx * ny))};
-}
-
-std::optional<CellIndex> DenseGrid::cell_of(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d f = (p - origin_m_) / cell_m_;
-  const CellIndex c(static_cast<int>(std::floor(f.x())), static_cast<int>(std::floor(f.y())),
-                    static_cast<int>(std::floor(f.z())));
-  if (!f.allFinite() || !contains(c)) return std::nullopt;
-  return c;
-}
+    : GridGeometry(dims, origin_m, cell_m), cells_(size(), fill) {}
 
 std::size_t DenseGrid::count(CellState s) const {
   return static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), s));

@@ -15,6 +15,22 @@ bool is_frontier(const DenseGrid& grid, const CellIndex& c) {
   return false;
 }
 
+std::optional<Eigen::Vector3d> unknown_neighbour_direction(const DenseGrid& grid,
+                                                           const CellIndex& c) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> first;
+  const int n = num_face_neighbours(grid);
+  for (int i = 0; i < n; ++i) {
+    if (grid.state(c + kFaceNeighbours[i]) != CellState::kUnknown) continue;
+    const Eigen::Vector3d d = kFaceNeighbours[i].cast<double>();
+    if (!first) first = d;
+    sum += d;
+  }
+  if (!first) return std::nullopt;
+  // The offsets are unit axis vectors, so the sum is 0 or at least 1 long.
+  return sum.norm() > 1e-9 ? Eigen::Vector3d(sum.normalized()) : *first;
+}
+
 std::vector<CellIndex> frontier_cells(const DenseGrid& grid) {
   std::vector<CellIndex> out;
   for (std::size_t i = 0; i < grid.size(); ++i) {

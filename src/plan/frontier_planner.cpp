@@ -9,6 +9,7 @@
 #include "harmex/core/camera.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/map/frontier.hpp"
+#include "harmex/map/grid_traversal.hpp"
 #include "harmex/plan/astar.hpp"
 #include "harmex/plan/path_utils.hpp"
 
@@ -87,59 +88,40 @@ int FrontierPlanner::score_impl(const DenseGrid& grid, const Eigen::Vector3d& po
     throw InvalidArgument("frontier planner: a pose to score has a NaN");
   }
   const bool two_d = grid.is_2d();
-  Eigen::Vector3d origin = position;
-  if (two_d) origin.z() = grid.origin_m().z() + 0.5 * grid.cell_m();  // the slice's middle
-  const Eigen::Matrix3d r = camera_pose(origin, yaw_deg, two_d ? 0.0 : pitch_deg).linear();
+  const Eigen::Matrix3d r = camera_pose(position, yaw_deg, two_d ? 0.0 : pitch_deg).linear();
   const std::vector<Eigen::Vector3d>& rays = two_d ? rays_2d_ : rays_3d_;
-  const double h = grid.cell_m();
   const double range = config_.max_range_m;
-  const Eigen::Vector3d f0 = (origin - grid.origin_m()) / h;
-  const CellIndex c0(static_cast<int>(std::floor(f0.x())), static_cast<int>(std::floor(f0.y())),
-                     static_cast<int>(std::floor(f0.z())));
-
   if (++scratch.current == 0) {  // the stamps wrapped around: start afresh
     std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
     scratch.current = 1;
   }
   scratch.seen.clear();
   std::uint64_t visited = 0;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (grid.contains(c0)) {
-    for (const Eigen::Vector3d& ray : rays) {
-      const Eigen::Vector3d d = r * ray;
-      // Amanatides-Woo: t in metres along the unit ray to the next face on each axis.
-      CellIndex c = c0;
-      Eigen::Vector3d t_max, t_delta;
-      CellIndex step = CellIndex::Zero();
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(d[k]) < 1e-12 || (two_d && k == 2)) {
-          t_max[k] = t_delta[k] = kInf;
-          continue;
-        }
-        step[k] = d[k] > 0 ? 1 : -1;
-        const double boundary = d[k] > 0 ? c[k] + 1.0 : static_cast<double>(c[k]);
-        t_max[k] = (boundary - f0[k]) * h / d[k];
-        t_delta[k] = h / std::abs(d[k]);
-      }
-      for (;;) {
-        ++visited;
-        const std::size_t i = grid.linear(c);
-        // The ray stops at an obstacle, and at the first unknown cell: nothing beyond it
-        // can be predicted to be visible.
-        if (grid.state(i) != CellState::kFree) break;
-        const bool frontier = frontier_mask ? (*frontier_mask)[i] != 0 : map::is_frontier(grid, c);
-        if (frontier && scratch.stamp[i] != scratch.current) {
-          scratch.stamp[i] = scratch.current;
-          scratch.seen.push_back(i);
-        }
-        int k = 0;
-        if (t_max[1] < t_max[k]) k = 1;
-        if (t_max[2] < t_max[k]) k = 2;
-        if (t_max[k] > range) break;
-        c[k] += step[k];
-        if (!grid.contains(c)) break;  // outside the grid is a wall
-        t_max[k] += t_delta[k];
-      }
+  // Rays start in the middle of a 2D grid's layer and stay in it.
+  map::GridRay ray;
+  ray.start = grid.plane_units(position);
+  ray.cell_length = grid.cell_m();                      // t in metres along the unit ray
+  ray.t_end = std::numeric_limits<double>::infinity();  // the visitor stops at the range
+  ray.min_direction = 1e-12;
+  // The ray sees a cell it enters within the range; it stops at an obstacle, at the first
+  // unknown cell (nothing beyond it can be predicted to be visible) and at the grid's edge.
+  const auto see = [&](const map::CellVisit& v) {
+    if (v.t_enter > range || !grid.contains(v.cell)) return false;
+    ++visited;
+    const std::size_t i = grid.linear(v.cell);
+    if (grid.state(i) != CellState::kFree) return false;
+    const bool frontier = frontier_mask ? (*frontier_mask)[i] != 0 : map::is_frontier(grid, v.cell);
+    if (frontier && scratch.stamp[i] != scratch.current) {
+      scratch.stamp[i] = scratch.current;
+      scratch.seen.push_back(i);
+    }
+    return true;
+  };
+  if (grid.contains(map::GridGeometry::floor_cell(ray.start))) {
+    for (const Eigen::Vector3d& camera_ray : rays) {
+      ray.direction = r * camera_ray;
+      if (two_d) ray.direction.z() = 0.0;
+      map::traverse(ray, map::CornerRule::kOneCell, see);
     }
   }
   scratch.visited = visited;

@@ -61,13 +61,8 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
       s.reached_frontier = true;
       s.points = {sensor_position};
       s.target_cell = *cell;
-      Eigen::Vector3d v = Eigen::Vector3d::Zero();
-      for (int k = 0; k < map::num_face_neighbours(grid); ++k) {
-        if (grid.state(*cell + map::kFaceNeighbours[k]) == map::CellState::kUnknown) {
-          v += map::kFaceNeighbours[k].cast<double>();
-        }
-      }
-      s.end_view_direction = v.norm() > 0.0 ? v.normalized() : Eigen::Vector3d::UnitX();
+      s.end_view_direction =
+          map::unknown_neighbour_direction(grid, *cell).value_or(Eigen::Vector3d::UnitX());
       s.message = "the sensor is at a frontier";
       plan.streamline = s;
       break;

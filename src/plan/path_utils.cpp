@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 #include "harmex/core/error.hpp"
 #include "harmex/map/frontier.hpp"
+#include "harmex/map/grid_traversal.hpp"
 #include "harmex/plan/astar.hpp"
 
 namespace harmex::plan {
@@ -15,27 +15,9 @@ using map::CellIndex;
 using map::CellState;
 using map::DenseGrid;
 
-namespace {
-
-// A point in grid units (cells); in a 2D grid pinned to the middle of the one layer.
-Eigen::Vector3d grid_units(const DenseGrid& grid, const Eigen::Vector3d& p) {
-  Eigen::Vector3d f = (p - grid.origin_m()) / grid.cell_m();
-  if (grid.is_2d()) f.z() = 0.5;
-  return f;
-}
-
-CellIndex floor_cell(const Eigen::Vector3d& f) {
-  return {static_cast<int>(std::floor(f.x())), static_cast<int>(std::floor(f.y())),
-          static_cast<int>(std::floor(f.z()))};
-}
-
-}  // namespace
-
 std::optional<CellIndex> sensor_cell(const DenseGrid& grid, const Eigen::Vector3d& position) {
-  if (!position.allFinite()) return std::nullopt;
-  const CellIndex c = floor_cell(grid_units(grid, position));
-  if (!grid.contains(c)) return std::nullopt;
-  return c;
+  if (!position.allFinite()) return std::nullopt;  // a NaN height too, though 2D ignores it
+  return grid.cell_at_units(grid.plane_units(position));
 }
 
 FreeSpace analyse_free_space(const DenseGrid& grid, const CellIndex& sensor) {
@@ -57,19 +39,7 @@ FreeSpace analyse_free_space(const DenseGrid& grid, const CellIndex& sensor) {
 }
 
 Eigen::Vector3d into_unknown(const DenseGrid& grid, const CellIndex& c) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  bool any = false;
-  const int n = map::num_face_neighbours(grid);
-  for (int i = 0; i < n; ++i) {
-    if (grid.state(c + map::kFaceNeighbours[i]) != CellState::kUnknown) continue;
-    const Eigen::Vector3d d = map::kFaceNeighbours[i].cast<double>();
-    if (!any) first = d;
-    any = true;
-    sum += d;
-  }
-  if (!any) return Eigen::Vector3d::Zero();
-  return sum.norm() > 1e-9 ? Eigen::Vector3d(sum.normalized()) : first;
+  return map::unknown_neighbour_direction(grid, c).value_or(Eigen::Vector3d::Zero());
 }
 
 std::vector<Eigen::Vector3d> waypoints(const DenseGrid& grid, const std::vector<CellIndex>& cells,
@@ -99,51 +69,14 @@ std::vector<Eigen::Vector3d> stay_path(const DenseGrid& grid, const CellIndex& c
 bool segment_is_free(const DenseGrid& grid, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                      const std::optional<CellIndex>& exempt) {
   if (!a.allFinite() || !b.allFinite()) return false;
-  const auto ok = [&](const CellIndex& c) {
-    return (exempt && c == *exempt) || grid.state(c) == CellState::kFree;
-  };
-  // Amanatides-Woo traversal in grid units, t in [0, 1] along a -> b.
-  const Eigen::Vector3d f0 = grid_units(grid, a);
-  const Eigen::Vector3d d = grid_units(grid, b) - f0;
-  CellIndex c = floor_cell(f0);
-  if (!ok(c)) return false;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr double kTie = 1e-9;
-  Eigen::Vector3d t_max, t_delta;
-  CellIndex step = CellIndex::Zero();
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d[k]) < 1e-15) {
-      t_max[k] = kInf;
-      t_delta[k] = kInf;
-      continue;
-    }
-    step[k] = d[k] > 0 ? 1 : -1;
-    const double boundary = d[k] > 0 ? c[k] + 1.0 : static_cast<double>(c[k]);
-    t_max[k] = (boundary - f0[k]) / d[k];
-    t_delta[k] = 1.0 / std::abs(d[k]);
-  }
-  for (;;) {
-    const double t = t_max.minCoeff();
-    if (t >= 1.0 - kTie) return true;  // b lies in (or on the far face of) the current cell
-    // The axes crossed at t; crossing several at once (an edge or a corner) touches every
-    // cell of the little cube between c and the next cell.
-    int axes = 0;
-    for (int k = 0; k < 3; ++k)
-      if (t_max[k] <= t + kTie) axes |= 1 << k;
-    for (int sub = 1; sub < 8; ++sub) {
-      if ((sub & axes) != sub) continue;
-      CellIndex e = CellIndex::Zero();
-      for (int k = 0; k < 3; ++k)
-        if (sub & (1 << k)) e[k] = step[k];
-      if (!ok(c + e)) return false;
-    }
-    for (int k = 0; k < 3; ++k) {
-      if (axes & (1 << k)) {
-        c[k] += step[k];
-        t_max[k] += t_delta[k];
-      }
-    }
-  }
+  map::GridRay ray = map::segment_ray(grid, a, b);
+  // A crossing within 1e-9 of the segment counts as exact: segments between cell centres
+  // and corners cross edges and corners that rounding would otherwise split.
+  ray.tie_t = 1e-9;
+  ray.min_direction = 1e-15;
+  return map::traverse(ray, map::CornerRule::kAllCellsAtCorner, [&](const map::CellVisit& v) {
+    return (exempt && v.cell == *exempt) || grid.state(v.cell) == CellState::kFree;
+  });
 }
 
 bool path_is_free(const DenseGrid& grid, const std::vector<Eigen::Vector3d>& path,

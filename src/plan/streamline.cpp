@@ -9,6 +9,7 @@
 
 #include "harmex/core/error.hpp"
 #include "harmex/map/frontier.hpp"
+#include "harmex/map/grid_traversal.hpp"
 
 namespace harmex::plan {
 
@@ -115,13 +116,6 @@ class Follower {
     return Eigen::Vector3d(d / n);
   }
 
-  // p in cell units of the field, and the cell it lies in.
-  Eigen::Vector3d grid_units(const Eigen::Vector3d& p) const { return (p - f_.origin_m()) / h_; }
-  static CellIndex floor_cell(const Eigen::Vector3d& u) {
-    return {static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
-            static_cast<int>(std::floor(u.z()))};
-  }
-
   // The mirrored stencil (Eq. (9)) reflects the field about the centre plane of every cell
   // beside a wall, so the continuous streamline of the discrete field never crosses that
   // plane (the normal gradient vanishes on it). A step that overshoots into the half cell
@@ -129,8 +123,8 @@ class Follower {
   // where the path then slides along the wall as the field does, instead of creeping along
   // the wall face into the edges and corners of the free space.
   Eigen::Vector3d onto_mirror_planes(const Eigen::Vector3d& p) const {
-    Eigen::Vector3d u = grid_units(p);
-    const CellIndex c = floor_cell(u);
+    Eigen::Vector3d u = f_.grid_units(p);
+    const CellIndex c = map::GridGeometry::floor_cell(u);
     for (int a = 0; a < (f_.is_2d() ? 2 : 3); ++a) {
       const double frac = u[a] - c[a];
       if ((frac > 0.5 && f_.role(c + map::kFaceNeighbours[2 * a]) == CellRole::kWall) ||
@@ -148,8 +142,8 @@ class Follower {
   // is left along the planes (a stagnation point).
   std::optional<Eigen::Vector3d> along_mirror_planes(const Eigen::Vector3d& p,
                                                      Eigen::Vector3d d) const {
-    const Eigen::Vector3d u = grid_units(p);
-    const CellIndex c = floor_cell(u);
+    const Eigen::Vector3d u = f_.grid_units(p);
+    const CellIndex c = map::GridGeometry::floor_cell(u);
     bool changed = false;
     for (int a = 0; a < (f_.is_2d() ? 2 : 3); ++a) {
       const double frac = u[a] - c[a];
@@ -173,8 +167,8 @@ class Follower {
     CellIndex frontier;
   };
 
-  // Moves from p by d, visiting every cell the segment crosses (3D DDA). A frontier cell ends
-  // the move inside it; an impassable cell removes the step's component across the face it
+  // Moves from p by d, visiting every cell the segment crosses. A frontier cell ends the
+  // move inside it; an impassable cell removes the step's component across the face it
   // would cross (sliding along the wall) and retries.
   Move step(const Eigen::Vector3d& p, Eigen::Vector3d d) const {
     for (int attempt = 0; attempt < 3; ++attempt) {
@@ -193,54 +187,32 @@ class Follower {
 
  private:
   // Returns true with m set when the segment is free or ends in a frontier; false with the
-  // blocking face's axis otherwise.
+  // blocking face's axis otherwise. One face at a time (kOneCell): every cell is entered
+  // through one face, whose axis is the one to slide along where that cell is blocked.
   bool walk(const Eigen::Vector3d& p, const Eigen::Vector3d& d, Move& m, int& blocked_axis) const {
-    const Eigen::Vector3d u = (p - f_.origin_m()) / h_;
-    const Eigen::Vector3d du = d / h_;
-    CellIndex c(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
-                static_cast<int>(std::floor(u.z())));
-    Eigen::Vector3d t_max, t_delta;
-    CellIndex stepv;
-    for (int a = 0; a < 3; ++a) {
-      if (du[a] > 0.0) {
-        stepv[a] = 1;
-        t_max[a] = (c[a] + 1 - u[a]) / du[a];
-        t_delta[a] = 1.0 / du[a];
-      } else if (du[a] < 0.0) {
-        stepv[a] = -1;
-        t_max[a] = (u[a] - c[a]) / -du[a];
-        t_delta[a] = -1.0 / du[a];
-      } else {
-        stepv[a] = 0;
-        t_max[a] = std::numeric_limits<double>::infinity();
-        t_delta[a] = std::numeric_limits<double>::infinity();
-      }
-    }
-    double t = 0.0;
-    while (true) {
-      int a = 0;
-      if (t_max[1] < t_max[a]) a = 1;
-      if (t_max[2] < t_max[a]) a = 2;
-      if (t_max[a] >= 1.0) break;  // the segment ends in the current cell
-      t = t_max[a];
-      c[a] += stepv[a];
-      t_max[a] += t_delta[a];
-      if (!passable(c)) {
-        blocked_axis = a;
+    map::GridRay ray;
+    ray.start = f_.grid_units(p);
+    ray.direction = d / h_;
+    bool reached = false;
+    const bool free = map::traverse(ray, map::CornerRule::kOneCell, [&](const map::CellVisit& v) {
+      if (v.crossed == 0) return true;  // the start cell, where the path already is
+      if (!passable(v.cell)) {
+        blocked_axis = v.axis();
         return false;
       }
-      if (f_.role(c) == CellRole::kFrontier) {
-        // End inside the frontier cell, halfway through the part of the segment in it.
-        const double t_out = std::min(1.0, t_max.minCoeff());
-        m.kind = Move::kReached;
-        m.point = p + 0.5 * (t + t_out) * d;
-        m.frontier = c;
-        return true;
-      }
+      if (f_.role(v.cell) != CellRole::kFrontier) return true;
+      // End inside the frontier cell, halfway through the part of the segment in it.
+      m.kind = Move::kReached;
+      m.point = p + 0.5 * (v.t_enter + v.t_exit) * d;
+      m.frontier = v.cell;
+      reached = true;
+      return false;
+    });
+    if (free) {
+      m.kind = Move::kMoved;
+      m.point = p + d;
     }
-    m.kind = Move::kMoved;
-    m.point = p + d;
-    return true;
+    return free || reached;
   }
 
   const map::DenseGrid& grid_;
@@ -250,17 +222,13 @@ class Follower {
   double ds_;
 };
 
+// The way to look from the end cell: down the field, or where phi is flat there, into the
+// cell's unknown neighbours.
 Eigen::Vector3d view_into_unknown(const map::DenseGrid& grid, const field::HarmonicField& f,
                                   const CellIndex& c, const Eigen::Vector3d& fallback) {
-  Eigen::Vector3d v = -f.cell_gradient(c);
+  const Eigen::Vector3d v = -f.cell_gradient(c);
   if (v.norm() > 0.0) return v.normalized();
-  v.setZero();
-  for (int k = 0; k < map::num_face_neighbours(grid); ++k) {
-    if (grid.state(c + map::kFaceNeighbours[k]) == map::CellState::kUnknown) {
-      v += map::kFaceNeighbours[k].cast<double>();
-    }
-  }
-  return v.norm() > 0.0 ? v.normalized() : fallback;
+  return map::unknown_neighbour_direction(grid, c).value_or(fallback);
 }
 
 }  // namespace

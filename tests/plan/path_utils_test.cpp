@@ -9,6 +9,9 @@ namespace harmex::plan {
 namespace {
 
 using Eigen::Vector3d;
+using map::CellIndex;
+using map::CellState;
+using map::DenseGrid;
 
 // Distance from q to the polyline path (0 if q lies on it).
 double distance_to_path(const std::vector<Vector3d>& path, const Vector3d& q) {
@@ -68,6 +71,40 @@ TEST(StopShort, RandomPathsAreCutOnThePathAtTheFirstCrossing) {
     } else {
       EXPECT_EQ(kept.size(), 1u);
     }
+  }
+}
+
+TEST(SegmentIsFree, ACornerBetweenTwoWallsIsNoGap) {
+  // The diagonal from cell (0, 0) to (1, 1) passes exactly through their shared corner.
+  DenseGrid g({4, 4, 1}, Vector3d(0.0, 0.0, 2.0), 0.5, CellState::kFree);
+  const Vector3d a = g.center({0, 0, 0}), b = g.center({1, 1, 0});
+  EXPECT_TRUE(segment_is_free(g, a, b));
+  g.set(CellIndex(1, 0, 0), CellState::kOccupied);  // one side of the corner: blocked
+  EXPECT_FALSE(segment_is_free(g, a, b));
+  EXPECT_FALSE(segment_is_free(g, b, a));
+  g.set(CellIndex(1, 0, 0), CellState::kFree);
+  g.set(CellIndex(0, 1, 0), CellState::kUnknown);
+  EXPECT_FALSE(segment_is_free(g, a, b));
+  // Off the corner by a tenth of a cell the segment misses (0, 1).
+  EXPECT_TRUE(segment_is_free(g, a, b + Vector3d(0.05, -0.05, 0.0)));
+  // In 2D the heights do not matter; the exempt cell may be anything.
+  EXPECT_TRUE(segment_is_free(g, a + Vector3d(0, 0, 9.0), b + Vector3d(0.05, -0.05, -4.0)));
+  g.set(CellIndex(0, 0, 0), CellState::kOccupied);
+  EXPECT_FALSE(segment_is_free(g, a, b + Vector3d(0.05, -0.05, 0.0)));
+  EXPECT_TRUE(segment_is_free(g, a, b + Vector3d(0.05, -0.05, 0.0), CellIndex(0, 0, 0)));
+  // Leaving the grid is leaving free space.
+  EXPECT_TRUE(segment_is_free(g, g.center({2, 2, 0}), Vector3d(1.9, 1.25, 2.0)));
+  EXPECT_FALSE(segment_is_free(g, g.center({2, 2, 0}), Vector3d(2.1, 1.25, 2.0)));
+}
+
+TEST(SegmentIsFree, ThreeDimensionalCornersBlockOnEveryCellMeetingThere) {
+  // Through the corner (1, 1, 1) of the cube: every one of the 7 cells beyond it counts.
+  for (int k = 1; k < 8; ++k) {
+    DenseGrid g({3, 3, 3}, Vector3d::Zero(), 1.0, CellState::kFree);
+    const CellIndex side((k & 1) ? 1 : 0, (k & 2) ? 1 : 0, (k & 4) ? 1 : 0);
+    g.set(side, CellState::kOccupied);
+    EXPECT_FALSE(segment_is_free(g, Vector3d::Constant(0.5), Vector3d::Constant(1.5)))
+        << side.transpose();
   }
 }
 

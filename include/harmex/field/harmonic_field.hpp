@@ -29,7 +29,8 @@ const char* to_string(CellRole role);
 inline bool in_domain(CellRole r) { return r >= CellRole::kInterior; }
 inline bool is_dirichlet(CellRole r) { return r >= CellRole::kFrontier; }
 
-class HarmonicField {
+/// phi and the cell roles over a GridGeometry (the grid's own: its indexing and point maps).
+class HarmonicField : public map::GridGeometry {
  public:
   HarmonicField() = default;
   /// A field over dims cells of edge cell_m whose first cell's min corner is origin_m; every
@@ -42,26 +43,8 @@ class HarmonicField {
   /// (a planner re-solving at every scan keeps its arrays instead of faulting in new ones).
   void reset(const map::DenseGrid& grid);
 
-  const Eigen::Vector3i& dims() const { return dims_; }
-  const Eigen::Vector3d& origin_m() const { return origin_m_; }
-  double cell_m() const { return cell_m_; }
-  bool is_2d() const { return dims_.z() == 1; }
-  std::size_t size() const { return phi_.size(); }
+  const map::GridGeometry& geometry() const { return *this; }
   bool empty() const { return phi_.empty(); }
-  bool same_geometry(const map::DenseGrid& grid) const;
-
-  bool contains(const map::CellIndex& c) const {
-    return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
-  }
-  std::size_t linear(const map::CellIndex& c) const {
-    return (static_cast<std::size_t>(c.z()) * dims_.y() + c.y()) * dims_.x() + c.x();
-  }
-  map::CellIndex unlinear(std::size_t i) const;
-  Eigen::Vector3d center(const map::CellIndex& c) const {
-    return origin_m_ + (c.cast<double>() + Eigen::Vector3d::Constant(0.5)) * cell_m_;
-  }
-  /// The cell holding a point, or nullopt outside the grid.
-  std::optional<map::CellIndex> cell_of(const Eigen::Vector3d& p) const;
 
   /// Role of a cell; anything outside the grid is a wall.
   CellRole role(const map::CellIndex& c) const {
@@ -107,9 +90,6 @@ class HarmonicField {
   std::optional<Sample> sample(const Eigen::Vector3d& p) const;
 
  private:
-  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
-  Eigen::Vector3d origin_m_ = Eigen::Vector3d::Zero();
-  double cell_m_ = 1.0;
   std::vector<CellRole> roles_;
   std::vector<double> phi_;
 };

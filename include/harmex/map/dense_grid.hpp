@@ -10,38 +10,21 @@
 #include <optional>
 #include <vector>
 
+#include "harmex/map/grid_geometry.hpp"
 #include "harmex/map/occupancy_map.hpp"
 
 namespace harmex::map {
 
-using CellIndex = Eigen::Vector3i;
-
-class DenseGrid {
+/// Cell states over a GridGeometry (whose indexing and point maps it is).
+class DenseGrid : public GridGeometry {
  public:
   DenseGrid() = default;
-  /// A grid of dims cells of edge cell_m whose first cell's min corner is origin_m.
+  /// A grid of dims cells of edge cell_m whose first cell's min corner is origin_m. Throws
+  /// InvalidArgument for bad geometry.
   DenseGrid(const Eigen::Vector3i& dims, const Eigen::Vector3d& origin_m, double cell_m,
             CellState fill = CellState::kUnknown);
 
-  const Eigen::Vector3i& dims() const { return dims_; }
-  int nx() const { return dims_.x(); }
-  int ny() const { return dims_.y(); }
-  int nz() const { return dims_.z(); }
-  std::size_t size() const { return cells_.size(); }
-  double cell_m() const { return cell_m_; }
-  const Eigen::Vector3d& origin_m() const { return origin_m_; }
-  /// A grid one cell thick in z: the 2D mode (4-neighbour stencil, Eq. (7)).
-  bool is_2d() const { return dims_.z() == 1; }
-
-  bool contains(int x, int y, int z) const {
-    return x >= 0 && y >= 0 && z >= 0 && x < dims_.x() && y < dims_.y() && z < dims_.z();
-  }
-  bool contains(const CellIndex& c) const { return contains(c.x(), c.y(), c.z()); }
-  std::size_t linear(int x, int y, int z) const {
-    return (static_cast<std::size_t>(z) * dims_.y() + y) * dims_.x() + x;
-  }
-  std::size_t linear(const CellIndex& c) const { return linear(c.x(), c.y(), c.z()); }
-  CellIndex unlinear(std::size_t i) const;
+  const GridGeometry& geometry() const { return *this; }
 
   /// State of a cell; anything outside the grid is a wall (occupied).
   CellState state(int x, int y, int z) const {
@@ -52,22 +35,10 @@ class DenseGrid {
   void set(const CellIndex& c, CellState s) { cells_[linear(c)] = s; }
   void set(std::size_t i, CellState s) { cells_[i] = s; }
 
-  Eigen::Vector3d center(const CellIndex& c) const {
-    return origin_m_ + (c.cast<double>() + Eigen::Vector3d::Constant(0.5)) * cell_m_;
-  }
-  /// The cell holding a point, or nullopt outside the grid.
-  std::optional<CellIndex> cell_of(const Eigen::Vector3d& p) const;
-  Eigen::AlignedBox3d box() const {
-    return {origin_m_, origin_m_ + dims_.cast<double>() * cell_m_};
-  }
-
   std::size_t count(CellState s) const;
   const std::vector<CellState>& cells() const { return cells_; }
 
  private:
-  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
-  Eigen::Vector3d origin_m_ = Eigen::Vector3d::Zero();
-  double cell_m_ = 1.0;
   std::vector<CellState> cells_;
 };
 

@@ -36,8 +36,9 @@ struct FreeSpace {
 FreeSpace analyse_free_space(const map::DenseGrid& grid, const map::CellIndex& sensor);
 
 /// Unit direction from a cell's centre toward the centroid of its unknown face neighbours
-/// (in-plane in 2D); if they cancel out, toward the first one; zero if it has none. (Unlike
-/// plan::unknown_direction it always gives a way to look at a frontier cell.)
+/// (in-plane in 2D); if they cancel out, toward the first one; zero if it has none: the
+/// planners' form of map::unknown_neighbour_direction, so a frontier cell always has a way
+/// to look at it.
 Eigen::Vector3d into_unknown(const map::DenseGrid& grid, const map::CellIndex& c);
 
 /// Waypoints of a cell path (cells[0] is the sensor's cell): the exact sensor position,
