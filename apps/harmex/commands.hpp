@@ -5,6 +5,9 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
+
+#include "harmex/io/config.hpp"
 
 namespace harmex::cli {
 
@@ -14,6 +17,23 @@ void add_explore_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_stereo_command(CLI::App& app, int& exit_code);
 void add_vo_command(CLI::App& app, int& exit_code);
+void add_config_command(CLI::App& app, int& exit_code);
+
+/// A command's run settings from the command line (io/config.hpp).
+struct SettingsOptions {
+  std::string config_file;       ///< --config FILE
+  std::vector<std::string> set;  ///< --set KEY=VALUE, repeatable, in order
+};
+
+/// Adds --config FILE and --set KEY=VALUE to `cmd`.
+void add_settings_options(CLI::App& cmd, SettingsOptions& o);
+
+/// Applies --config, then --set, onto `config` (which holds the defaults and the world's
+/// values). With `only_sections`, a --set key outside them is refused (a file's other
+/// sections are checked but left unused: one file can serve several commands). Throws
+/// io::ConfigError.
+void apply_settings_options(const SettingsOptions& o, io::RunConfig& config,
+                            const std::vector<std::string>& only_sections = {});
 
 /// Resolves a world argument: an existing file path, or the name of a shipped world
 /// (`office` -> <worlds dir>/office.yaml). Throws harmex::IoError if neither exists.

@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
+#include "harmex/io/config.hpp"
 
 namespace harmex::cli {
 
@@ -35,6 +36,20 @@ std::string resolve_world(const std::string& name_or_path) {
   }
   throw IoError(name_or_path + ": no such world file, and no shipped world of that name in " +
                 worlds_dir());
+}
+
+void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
+  cmd.add_option("--config", o.config_file,
+                 "Settings file (YAML; `harmex config dump` prints every key)");
+  cmd.add_option("--set", o.set, "Setting KEY=VALUE, e.g. explorer.scan_spacing_m=0.25; repeatable")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+void apply_settings_options(const SettingsOptions& o, io::RunConfig& config,
+                            const std::vector<std::string>& only_sections) {
+  if (!o.config_file.empty()) io::apply_config_file(config, o.config_file);
+  io::apply_settings(config, o.set, "--set", only_sections);
 }
 
 }  // namespace harmex::cli

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
+#include "harmex/io/config.hpp"
 #include "harmex/io/run_folder.hpp"
 #include "harmex/io/world_file.hpp"
 #include "harmex/plan/make_planner.hpp"
@@ -30,7 +31,9 @@ struct ExploreOptions {
   std::string world = "paper_room";
   std::string planner = "harmonic";
   std::uint64_t seed = 0;
-  int max_scans = 3000;
+  SettingsOptions settings;  ///< --config, --set
+  // The dedicated flags: shorthands for explorer and stereo keys (run_config).
+  int max_scans = explore::ExplorerParams{}.max_scans;
   double time_limit_s = 0.0;
   double robot_radius_m = 0.0;
   double view_standoff_m = explore::ExplorerParams{}.view_standoff_m;
@@ -40,7 +43,7 @@ struct ExploreOptions {
   std::string out;
   bool quiet = false;
   bool report = false;
-  int snapshot_every = 10;
+  int snapshot_every = io::run_explorer_defaults().snapshot_every;
   std::string sensor = "depth";  ///< depth (the simulator's depth camera) or stereo
   std::string matcher = "sad5";  ///< the stereo matcher (--sensor stereo)
   std::string pose = "true";     ///< true (the simulator's) or vo (visual odometry)
@@ -110,55 +113,66 @@ void print_summary(std::ostream& os, const io::RunInfo& info, const explore::Exp
   row("run folder", out);
 }
 
-int run_explore(const ExploreOptions& o) {
-  check_sensor_options(o);
-  const std::string world_file = resolve_world(o.world);
-  sim::WorldSpec spec = io::load_world(world_file);
-  if (o.mode_2d) spec.mode_2d = true;
-  if (o.mode_3d) spec.mode_2d = false;
-  const sim::World world = sim::World::build(spec);
-  const sim::GroundTruth truth(world);
-  // The sensor: the depth camera, or rendered stereo with true or VO poses. Stereo depth is
-  // integrated at the world camera's width x height (downsampled from the stereo images).
-  sim::DepthCamera camera(world, spec.camera, o.seed);
-  sim::StereoCamera stereo_camera(world, spec.camera, o.seed);
-  sources::StereoDepthParams stereo;
-  stereo.matcher.kind = sense::parse_matcher_kind(o.matcher);
-  std::unique_ptr<explore::DepthSource> source;
-  sources::VoStereoSource* vo_source = nullptr;
-  if (o.sensor == "depth") {
-    source = std::make_unique<sources::SimDepthSource>(camera);
-  } else if (o.pose == "true") {
-    source = std::make_unique<sources::StereoDepthSource>(
-        stereo_camera, spec.camera.width, spec.camera.height, spec.camera.max_range_m, stereo);
-  } else {
-    sources::VoStereoParams vp;
-    vp.depth = stereo;
-    auto vo = std::make_unique<sources::VoStereoSource>(
-        stereo_camera, spec.camera.width, spec.camera.height, spec.camera.max_range_m, vp);
-    vo_source = vo.get();
-    source = std::move(vo);
+/// The run's settings, in order: the defaults, the world file's camera, scan spacing and
+/// mode, --config, --set, then the dedicated flags, which are shorthands for keys and apply
+/// only when given (so that they override a file, and an absent flag's default does not).
+io::RunConfig run_config(const ExploreOptions& o, const CLI::App& cmd, const sim::WorldSpec& spec) {
+  io::RunConfig c;
+  io::apply_world(c, spec);
+  apply_settings_options(o.settings, c);
+  explore::ExplorerParams& e = c.explorer;
+  const auto given = [&cmd](const char* flag) { return cmd.count(flag) > 0; };
+  if (given("--max-scans")) e.max_scans = o.max_scans;
+  if (given("--time-limit")) e.time_limit_s = o.time_limit_s;
+  if (given("--robot-radius")) e.robot_radius_m = o.robot_radius_m;
+  if (given("--view-standoff")) e.view_standoff_m = o.view_standoff_m;
+  if (given("--snapshot-every")) e.snapshot_every = o.snapshot_every;
+  if (o.look_along_path) e.look_at_target = false;
+  if (o.mode_2d) e.mode_2d = true;
+  if (o.mode_3d) e.mode_2d = false;
+  if (given("--matcher")) c.stereo.matcher.kind = sense::parse_matcher_kind(o.matcher);
+  c.validate();
+  return c;
+}
+
+/// The sensor: the depth camera, or rendered stereo with true or VO poses. Stereo depth is
+/// integrated at the camera's width x height (downsampled from the stereo images).
+std::unique_ptr<explore::DepthSource> make_source(const ExploreOptions& o, const io::RunConfig& c,
+                                                  sim::DepthCamera& camera,
+                                                  sim::StereoCamera& stereo_camera,
+                                                  sources::VoStereoSource*& vo_source) {
+  if (o.sensor == "depth") return std::make_unique<sources::SimDepthSource>(camera);
+  if (o.pose == "true") {
+    return std::make_unique<sources::StereoDepthSource>(
+        stereo_camera, c.camera.width, c.camera.height, c.camera.max_range_m, c.stereo);
   }
-  explore::DepthSource& sensor = *source;
+  sources::VoStereoParams vp = c.vo;
+  vp.depth = c.stereo;
+  auto vo = std::make_unique<sources::VoStereoSource>(stereo_camera, c.camera.width,
+                                                      c.camera.height, c.camera.max_range_m, vp);
+  vo_source = vo.get();
+  return vo;
+}
 
-  plan::PlannerConfig pc;
-  pc.intrinsics = spec.camera.intrinsics();
-  pc.max_range_m = spec.camera.max_range_m;
-  pc.seed = o.seed;
-  const auto planner = plan::make_planner(o.planner, pc);
+void print_vo_stats(std::ostream& os, const sources::VoSourceStats& v) {
+  os << "  " << std::left << std::setw(28) << "vo frames (failed)"
+     << " " << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
+     << "\n";
+  // Why frames failed, and how often tracking was restarted after a loss (the pose
+  // across such a gap is the odometry's, see vo_stereo_source.hpp).
+  std::string why;
+  for (std::size_t k = 0; k < v.failed_by_status.size(); ++k) {
+    if (v.failed_by_status[k] == 0) continue;
+    if (!why.empty()) why += ", ";
+    why += std::to_string(v.failed_by_status[k]) + " " +
+           sense::to_string(static_cast<sense::VoStatus>(k));
+  }
+  os << "  " << std::left << std::setw(28) << "vo failures"
+     << " " << (why.empty() ? "none" : why) << "\n";
+}
 
-  explore::ExplorerParams params;
-  params.map.resolution_m = spec.resolution_m;
-  params.bounds = spec.bounds;
-  params.scan_spacing_m = spec.scan_spacing_m;
-  params.max_scans = o.max_scans;
-  params.time_limit_s = o.time_limit_s;
-  params.mode_2d = spec.mode_2d;
-  params.robot_radius_m = o.robot_radius_m;
-  params.view_standoff_m = o.view_standoff_m;
-  params.look_at_target = !o.look_along_path;
-  params.snapshot_every = o.snapshot_every;
-
+io::RunInfo run_info(const ExploreOptions& o, const sim::WorldSpec& spec,
+                     const std::string& world_file) {
   io::RunInfo info;
   info.world = spec.name;
   info.world_file = world_file;
@@ -169,6 +183,34 @@ int run_explore(const ExploreOptions& o) {
   info.pose = o.pose;
   info.resolution_m = spec.resolution_m;
   info.bounds = spec.bounds;
+  return info;
+}
+
+int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
+  check_sensor_options(o);
+  const std::string world_file = resolve_world(o.world);
+  sim::WorldSpec spec = io::load_world(world_file);
+  const io::RunConfig config = run_config(o, cmd, spec);
+  spec.mode_2d = config.explorer.mode_2d;
+  spec.camera = config.camera;
+  const sim::World world = sim::World::build(spec);
+  const sim::GroundTruth truth(world);
+  sim::DepthCamera camera(world, spec.camera, o.seed);
+  sim::StereoCamera stereo_camera(world, spec.camera, o.seed);
+  sources::VoStereoSource* vo_source = nullptr;
+  const auto source = make_source(o, config, camera, stereo_camera, vo_source);
+
+  plan::PlannerConfig pc;
+  pc.intrinsics = spec.camera.intrinsics();
+  pc.max_range_m = spec.camera.max_range_m;
+  pc.seed = o.seed;
+  const auto planner = plan::make_planner(o.planner, pc, config.planners);
+
+  explore::ExplorerParams params = config.explorer;
+  params.map.resolution_m = spec.resolution_m;
+  params.bounds = spec.bounds;
+
+  const io::RunInfo info = run_info(o, spec, world_file);
   const std::string out =
       !o.out.empty() ? o.out
                      : "runs/" + spec.name + "-" + o.planner + "-" + std::to_string(o.seed) +
@@ -187,7 +229,7 @@ int run_explore(const ExploreOptions& o) {
       }
     };
   }
-  explore::Explorer explorer(params, sensor, *planner, [&truth](const map::OccupancyMap& m) {
+  explore::Explorer explorer(params, *source, *planner, [&truth](const map::OccupancyMap& m) {
     const sim::Coverage c = truth.coverage(m);
     return explore::CoverageSample{c.surface_fraction, c.volume_fraction};
   });
@@ -195,25 +237,9 @@ int run_explore(const ExploreOptions& o) {
       explorer.run(spec.start.position, spec.start.yaw_deg, spec.start.pitch_deg, progress);
   if (!o.quiet && tty) std::cout << "\n";
   io::write_run_folder(out, info, result);
+  io::save_config(out + "/config.yaml", config);  // the settings that reproduce this run
   if (!o.quiet) print_summary(std::cout, info, result, out);
-  if (!o.quiet && vo_source != nullptr) {
-    const sources::VoSourceStats& v = vo_source->stats();
-    std::cout << "  " << std::left << std::setw(28) << "vo frames (failed)"
-              << " " << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
-              << "\n";
-    // Why frames failed, and how often tracking was restarted after a loss (the pose
-    // across such a gap is the odometry's, see vo_stereo_source.hpp).
-    std::string why;
-    for (std::size_t k = 0; k < v.failed_by_status.size(); ++k) {
-      if (v.failed_by_status[k] == 0) continue;
-      if (!why.empty()) why += ", ";
-      why += std::to_string(v.failed_by_status[k]) + " " +
-             sense::to_string(static_cast<sense::VoStatus>(k));
-    }
-    std::cout << "  " << std::left << std::setw(28) << "vo failures"
-              << " " << (why.empty() ? "none" : why) << "\n";
-  }
-
+  if (!o.quiet && vo_source != nullptr) print_vo_stats(std::cout, vo_source->stats());
   if (o.report) {
     const std::string script = scripts_dir() + "/plot_run.py";
     if (!std::filesystem::exists(script)) throw IoError(script + ": plot script not found");
@@ -266,7 +292,8 @@ void add_explore_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_flag("--quiet", opts->quiet, "No progress line or summary");
   sub->add_flag("--report", opts->report, "Draw the report's figures (scripts/plot_run.py)");
-  sub->callback([opts, &exit_code] { exit_code = run_explore(*opts); });
+  add_settings_options(*sub, opts->settings);
+  sub->callback([opts, sub, &exit_code] { exit_code = run_explore(*opts, *sub); });
 }
 
 }  // namespace harmex::cli

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/field/solve.hpp"
+#include "harmex/io/config.hpp"
 #include "harmex/map/dense_grid.hpp"
 #include "harmex/map/occupancy_map.hpp"
 #include "harmex/plan/harmonic_plan.hpp"
@@ -30,49 +31,39 @@ struct FieldOptions {
   double tol = 1e-6;
   int threads = 0;
   bool json = false;
+  SettingsOptions settings;  ///< --config, --set: the harmonic planner's solver and streamline
 };
+
+/// The solve's settings: SolverParams' defaults (tolerance 1e-6, field's --tol default, not
+/// the planner's 1e-10), then --config, --set, then --solver, --tol and --threads if given.
+io::RunConfig field_config(const FieldOptions& o, const CLI::App& cmd) {
+  io::RunConfig c;
+  c.planners.harmonic.solver = field::SolverParams{};
+  // field uses these keys: a --set outside them is an error; a --config file's other
+  // sections are checked but unused, so that one file serves explore and field.
+  apply_settings_options(o.settings, c,
+                         {"planners.harmonic.solver", "planners.harmonic.streamline"});
+  field::SolverParams& sp = c.planners.harmonic.solver;
+  if (cmd.count("--solver") > 0) sp.type = field::parse_solver_type(o.solver);
+  if (cmd.count("--tol") > 0) sp.tolerance = o.tol;
+  if (cmd.count("--threads") > 0) sp.threads = o.threads;
+  sp.validate();
+  return c;
+}
 
 Json vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
-int run_field(const FieldOptions& o) {
-  const Eigen::Vector3d sensor(o.sensor[0], o.sensor[1], o.sensor[2]);
-  if (!sensor.allFinite()) throw InvalidArgument("field: --sensor has a NaN");
-  map::GridParams gp;
-  gp.coarsen_levels = o.coarsen;
-  if (!o.bounds.empty()) {
-    gp.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(o.bounds[0], o.bounds[1], o.bounds[2]),
-                                    Eigen::Vector3d(o.bounds[3], o.bounds[4], o.bounds[5]));
-  }
-  field::SolverParams sp;
-  sp.type = field::parse_solver_type(o.solver);
-  sp.tolerance = o.tol;
-  sp.threads = o.threads;
-  sp.validate();
-
-  const map::OccupancyMap m = map::OccupancyMap::load(o.map);
-  const map::DenseGrid grid = map::extract_grid(m, gp);
-  const auto cell = grid.cell_of(sensor);
-  if (!cell) {
-    std::ostringstream s;
-    s << "field: --sensor " << sensor.transpose() << " is outside the map's grid (box "
-      << grid.box().min().transpose() << " to " << grid.box().max().transpose() << ")";
-    throw InvalidArgument(s.str());
-  }
-  if (grid.state(*cell) != map::CellState::kFree) {
-    throw InvalidArgument("field: --sensor lies in " +
-                          std::string(map::to_string(grid.state(*cell))) +
-                          " space; it must be in a free cell");
-  }
-  const plan::HarmonicPlan plan = plan::plan_harmonic_path(grid, sensor, sp);
+/// What the solve and the streamline did, as `--json` prints it.
+Json field_json(const std::string& map_file, const map::DenseGrid& grid, const map::CellIndex& cell,
+                const plan::HarmonicPlan& plan) {
   const field::SolveSummary& s = plan.summary;
   const plan::Streamline& sl = plan.streamline;
-
   Json j;
-  j["map"] = o.map;
+  j["map"] = map_file;
   j["grid"] = Json::array({grid.nx(), grid.ny(), grid.nz()});
   j["resolution_m"] = grid.cell_m();
   j["origin_m"] = vec(grid.origin_m());
-  j["sensor_cell"] = Json::array({cell->x(), cell->y(), cell->z()});
+  j["sensor_cell"] = Json::array({cell.x(), cell.y(), cell.z()});
   j["domain_cells"] = s.domain_cells;
   j["interior_cells"] = s.interior_cells;
   j["frontier_cells"] = s.frontier_cells;
@@ -102,9 +93,40 @@ int run_field(const FieldOptions& o) {
   js["fallbacks"] = plan.total_fallbacks;
   js["corner_turns"] = sl.corner_turns;
   j["streamline"] = js;
+  return j;
+}
 
+int run_field(const FieldOptions& o, const CLI::App& cmd) {
+  const Eigen::Vector3d sensor(o.sensor[0], o.sensor[1], o.sensor[2]);
+  if (!sensor.allFinite()) throw InvalidArgument("field: --sensor has a NaN");
+  map::GridParams gp;
+  gp.coarsen_levels = o.coarsen;
+  if (!o.bounds.empty()) {
+    gp.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(o.bounds[0], o.bounds[1], o.bounds[2]),
+                                    Eigen::Vector3d(o.bounds[3], o.bounds[4], o.bounds[5]));
+  }
+  const io::RunConfig config = field_config(o, cmd);
+
+  const map::OccupancyMap m = map::OccupancyMap::load(o.map);
+  const map::DenseGrid grid = map::extract_grid(m, gp);
+  const auto cell = grid.cell_of(sensor);
+  if (!cell) {
+    std::ostringstream s;
+    s << "field: --sensor " << sensor.transpose() << " is outside the map's grid (box "
+      << grid.box().min().transpose() << " to " << grid.box().max().transpose() << ")";
+    throw InvalidArgument(s.str());
+  }
+  if (grid.state(*cell) != map::CellState::kFree) {
+    throw InvalidArgument("field: --sensor lies in " +
+                          std::string(map::to_string(grid.state(*cell))) +
+                          " space; it must be in a free cell");
+  }
+  const plan::HarmonicPlan plan = plan::plan_harmonic_path(
+      grid, sensor, config.planners.harmonic.solver, config.planners.harmonic.streamline);
+  const field::SolveSummary& s = plan.summary;
+  const plan::Streamline& sl = plan.streamline;
   if (o.json) {
-    std::cout << j.dump() << "\n";
+    std::cout << field_json(o.map, grid, *cell, plan).dump() << "\n";
   } else {
     std::cout << "grid " << grid.nx() << " x " << grid.ny() << " x " << grid.nz() << " cells of "
               << grid.cell_m() << " m; domain " << s.domain_cells << " cells (" << s.frontier_cells
@@ -141,7 +163,8 @@ void add_field_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads (0: default)")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object");
-  cmd->callback([o, &exit_code] { exit_code = run_field(*o); });
+  add_settings_options(*cmd, o->settings);
+  cmd->callback([o, cmd, &exit_code] { exit_code = run_field(*o, *cmd); });
 }
 
 }  // namespace harmex::cli

@@ -6,16 +6,17 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <sstream>
 #include <string>
 
 #include "harmex/core/error.hpp"
+#include "yaml_text.hpp"
 
 namespace harmex::io {
 
 namespace fs = std::filesystem;
+using detail::describe;
 
 namespace {
 
@@ -24,21 +25,6 @@ std::string fmt(double v) {
   s.precision(10);
   s << v;
   return s.str();
-}
-
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
-    default:
-      return "an undefined value";
-  }
 }
 
 /// Reads typed values out of the YAML tree; every error names the file and the key path.
@@ -285,13 +271,7 @@ class Reader {
 sim::WorldSpec parse_world(const std::string& yaml_text, const std::string& source_path,
                            const std::string& base_dir) {
   const std::string source = source_path.empty() ? std::string("<world>") : source_path;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ParseError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                     std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
-  }
+  const YAML::Node root = detail::load_yaml<ParseError>(yaml_text, source);
   const Reader reader(source, base_dir.empty() ? fs::current_path() : fs::path(base_dir));
   try {
     return reader.world(root);
@@ -301,17 +281,9 @@ sim::WorldSpec parse_world(const std::string& yaml_text, const std::string& sour
 }
 
 sim::WorldSpec load_world(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw IoError(path + ": cannot open world file (no such file)");
-  }
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open world file");
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError(path + ": cannot read world file");
+  const std::string text = detail::read_text_file(path, "world file");
   const fs::path dir = fs::absolute(fs::path(path)).parent_path();
-  return parse_world(text.str(), path, dir.string());
+  return parse_world(text, path, dir.string());
 }
 
 }  // namespace harmex::io

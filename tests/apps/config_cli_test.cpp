@@ -1,0 +1,131 @@
+// `harmex config dump`, --config FILE and --set KEY=VALUE as a user meets them: a dumped
+// file changes nothing, a setting changes the run, the dedicated flags still win, and a bad
+// key or value exits 2 with one line naming it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "cli_run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using harmex::testing::CliRun;
+using harmex::testing::count_lines;
+using harmex::testing::harmex;
+
+const std::string kTinyWorld = std::string(HARMEX_SOURCE_DIR) + "/tests/data/tiny_room.yaml";
+
+class ConfigCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / "harmex_config_cli";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// A short run of the tiny room (15 scans: past the first in-place look round, so the
+  /// path and the scan positions depend on the settings); its metrics without time_s.
+  nlohmann::json explore(const std::string& name, const std::string& args) {
+    const fs::path out = dir_ / name;
+    const CliRun r = harmex("explore --world " + kTinyWorld + " --max-scans 15 --quiet " + args +
+                            " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.output;
+    std::ifstream in(out / "metrics.json");
+    if (!in) return {};
+    nlohmann::json m = nlohmann::json::parse(in);
+    m.erase("time_s");
+    return m;
+  }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ConfigCli, DumpedDefaultsGiveTheSameRun) {
+  const CliRun dump = harmex("config dump");
+  ASSERT_EQ(dump.exit_code, 0) << dump.output;
+  const std::string file = write("defaults.yaml", dump.output);
+  const nlohmann::json plain = explore("plain", "");
+  ASSERT_FALSE(plain.empty());
+  EXPECT_EQ(explore("config", "--config " + file), plain);
+  // Not vacuous: the tiny room's 4 m camera range differs from the default 5 m, which the
+  // dump leaves to the world; setting it changes the run.
+  EXPECT_NE(explore("range", "--set camera.max_range_m=5"), plain);
+}
+
+TEST_F(ConfigCli, ASettingChangesTheRunAndTheRunFolderKeepsIt) {
+  const nlohmann::json plain = explore("plain", "");
+  const nlohmann::json closer = explore("closer", "--set explorer.scan_spacing_m=0.25");
+  EXPECT_NE(closer["path_length_m"], plain["path_length_m"]);
+  // config.yaml in the run folder holds the settings the run used, and reproduces it.
+  const fs::path kept = dir_ / "closer" / "config.yaml";
+  std::ifstream in(kept);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("scan_spacing_m: 0.25\n"), std::string::npos) << text.str();
+  EXPECT_EQ(explore("again", "--config " + kept.string()), closer);
+}
+
+TEST_F(ConfigCli, LayersApplyInOrderAndTheDedicatedFlagsWin) {
+  const std::string file = write("scans.yaml", "explorer:\n  max_scans: 2\n");
+  // --max-scans 15 comes with every explore() run: it wins over the file and --set.
+  EXPECT_EQ(explore("flag", "--config " + file + " --set explorer.max_scans=3")["scans"], 15);
+  const fs::path out = dir_ / "set";
+  const CliRun r = harmex("explore --world " + kTinyWorld + " --quiet --config " + file +
+                          " --set explorer.max_scans=3 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(out / "metrics.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["scans"], 3);  // --set after --config
+  const CliRun dump = harmex("config dump --config " + file + " --set explorer.time_limit_s=9");
+  EXPECT_NE(dump.output.find("max_scans: 2\n"), std::string::npos) << dump.output;
+  EXPECT_NE(dump.output.find("time_limit_s: 9\n"), std::string::npos) << dump.output;
+}
+
+TEST_F(ConfigCli, DumpWithAWorldSetsTheWorldsKeys) {
+  const CliRun plain = harmex("config dump");
+  EXPECT_NE(plain.output.find("  # max_range_m: 5\n"), std::string::npos) << plain.output;
+  const CliRun tiny = harmex("config dump --world " + kTinyWorld);
+  ASSERT_EQ(tiny.exit_code, 0) << tiny.output;
+  EXPECT_NE(tiny.output.find("\n  max_range_m: 4\n"), std::string::npos) << tiny.output;
+  const CliRun office = harmex("config dump --world office");
+  EXPECT_NE(office.output.find("\n  mode_2d: true\n"), std::string::npos) << office.output;
+}
+
+TEST_F(ConfigCli, BadKeysAndValuesExitTwoWithOneLineNamingTheKey) {
+  const std::string typo = write("typo.yaml", "explorer:\n  scan_spacin_m: 0.25\n");
+  const std::string out = " --quiet --out " + (dir_ / "bad").string();
+  const struct {
+    std::string args;
+    std::string named;
+  } cases[] = {
+      {"explore --set no.such.key=1" + out, "no.such.key"},
+      {"explore --set explorer.max_scans=abc" + out, "explorer.max_scans"},
+      {"explore --set explorer.max_scans=0" + out, "explorer.max_scans"},
+      {"explore --config " + typo + out, typo + ": explorer.scan_spacin_m"},
+      {"explore --config /nonexistent/settings.yaml" + out, "/nonexistent/settings.yaml"},
+      {"field --map x.bt --sensor 1 1 1 --set explorer.max_scans=3", "explorer.max_scans"},
+      {"field --map x.bt --sensor 1 1 1 --set planners.harmonic.solver.tol=3",
+       "planners.harmonic.solver.tol"},
+      {"config dump --set camera.hfov_deg=200", "camera.hfov_deg"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = harmex(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << c.args << ": " << r.output;
+    EXPECT_NE(r.output.find(c.named), std::string::npos) << c.args << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));  // refused before the run started
+}
+
+}  // namespace
