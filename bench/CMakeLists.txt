@@ -13,3 +13,14 @@ foreach(_src ${_benches})
   set_target_properties(harmex_bench_${_name} PROPERTIES
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
+
+# hypre's BoomerAMG, the solver bench's outside anchor (bench/hypre_boomeramg.hpp), for that
+# program only. Debian's libhypre-dev ships no CMake config or pkg-config file, only headers
+# in include/hypre and libHYPRE.so, built with MPI (whose headers HYPRE.h includes); the C
+# API is all it needs (MPI_CXX_SKIP_MPICXX keeps MPI's C++ bindings out of the headers).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+target_include_directories(harmex_bench_solvers SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(harmex_bench_solvers PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
