@@ -93,6 +93,11 @@ Names<field::Krylov> names_of(field::Krylov) {
   return {{kNone, "none"}, {kGmres, "gmres"}, {kBiCGStab, "bicgstab"}};
 }
 
+Names<plan::StreamlineTracer> names_of(plan::StreamlineTracer) {
+  using enum plan::StreamlineTracer;
+  return spelled({kFlux, kGradient});
+}
+
 Names<sense::MatcherKind> names_of(sense::MatcherKind) {
   using enum sense::MatcherKind;
   return spelled({kSad5, kSad1, kBm, kSgbm});
@@ -198,6 +203,7 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(planners.harmonic.solver.multigrid.krylov),
       HARMEX_KEY(planners.harmonic.solver.multigrid.gmres_restart),
       HARMEX_KEY(planners.harmonic.solver.multigrid.switch_to_krylov_above),
+      HARMEX_KEY(planners.harmonic.streamline.tracer),
       HARMEX_KEY(planners.harmonic.streamline.step_cells),
       HARMEX_KEY(planners.harmonic.streamline.gradient_floor),
       HARMEX_KEY(planners.harmonic.streamline.progress_window_steps),
@@ -223,6 +229,7 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(explorer.view_standoff_m),
       HARMEX_KEY(explorer.look_at_target),
       HARMEX_KEY(explorer.relocate_radius_m),
+      HARMEX_KEY(explorer.plan_on_course),
       HARMEX_KEY(explorer.snapshot_every),
       HARMEX_KEY(explorer.map.prob_hit),
       HARMEX_KEY(explorer.map.prob_miss),

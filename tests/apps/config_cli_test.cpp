@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli_run.hpp"
+#include "test_files.hpp"
 
 namespace {
 
@@ -23,9 +24,10 @@ const std::string kTinyWorld = std::string(HARMEX_SOURCE_DIR) + "/tests/data/tin
 class ConfigCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "harmex_config_cli";
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    // One folder per test process: ctest runs the tests of this program side by side.
+    dir_ =
+        harmex::testing::temp_dir(std::string("config_cli_") +
+                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -59,9 +61,9 @@ TEST_F(ConfigCli, DumpedDefaultsGiveTheSameRun) {
   const nlohmann::json plain = explore("plain", "");
   ASSERT_FALSE(plain.empty());
   EXPECT_EQ(explore("config", "--config " + file), plain);
-  // Not vacuous: the tiny room's 4 m camera range differs from the default 5 m, which the
-  // dump leaves to the world; setting it changes the run.
-  EXPECT_NE(explore("range", "--set camera.max_range_m=5"), plain);
+  // Not vacuous: the dump leaves the camera to the world (the tiny room's 4 m range); a
+  // setting of it changes the run.
+  EXPECT_NE(explore("range", "--set camera.max_range_m=2"), plain);
 }
 
 TEST_F(ConfigCli, ASettingChangesTheRunAndTheRunFolderKeepsIt) {
