@@ -212,6 +212,7 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(planners.harmonic.streamline.max_steps),
       HARMEX_KEY(planners.harmonic.streamline.max_tightenings),
       HARMEX_KEY(planners.harmonic.streamline.tighten_factor),
+      HARMEX_KEY(planners.harmonic.streamline.path_balance_ratio),
       HARMEX_KEY(planners.harmonic.warm_start),
       HARMEX_KEY(planners.frontier.candidates),
       HARMEX_KEY(planners.frontier.rays_w),

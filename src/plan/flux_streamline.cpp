@@ -143,6 +143,7 @@ void check_start(const map::DenseGrid& grid, const field::HarmonicField& f,
 
 void finish_at(Streamline& s, const field::HarmonicField& f, const map::CellIndex& target,
                const Eigen::Vector3d& start) {
+  s.cells.push_back(target);
   s.status = StreamlineStatus::kReachedFrontier;
   s.reached_frontier = true;
   s.target_cell = target;
@@ -176,6 +177,7 @@ Streamline trace_flux_streamline(const map::DenseGrid& grid, const field::Harmon
       params.max_steps > 0 ? static_cast<std::size_t>(params.max_steps) : field.size() + 1;
   for (std::size_t n = 0; n < max_cells; ++n) {
     ++s.steps;
+    s.cells.push_back(*cell);
     const CellFlow flow = cell_flow(field, *cell, form, axes);
     std::optional<Exit> exit = pollock_exit(flow, p, axes);
     if (!exit && break_symmetry(flow, p, axes)) {
@@ -207,6 +209,23 @@ Streamline trace_flux_streamline(const map::DenseGrid& grid, const field::Harmon
   s.status = StreamlineStatus::kMaxSteps;
   s.message = "max_steps cells traced without reaching a frontier";
   return s;
+}
+
+double worst_path_balance(const field::HarmonicField& field, const Streamline& s,
+                          field::NeumannForm form) {
+  const int axes = field.is_2d() ? 2 : 3;
+  double worst = 0.0;
+  for (const map::CellIndex& c : s.cells) {
+    if (field.role(c) != CellRole::kInterior) continue;
+    const CellFlow flow = cell_flow(field, c, form, axes);
+    double net = 0.0, out = 0.0;
+    for (int a = 0; a < axes; ++a) {
+      net += flow.high[a] - flow.low[a];
+      out += std::max(flow.high[a], 0.0) + std::max(-flow.low[a], 0.0);
+    }
+    worst = std::max(worst, out > 0.0 ? std::abs(net) / out : 1.0);
+  }
+  return worst;
 }
 
 }  // namespace harmex::plan

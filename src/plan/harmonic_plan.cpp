@@ -68,14 +68,21 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
       plan.streamline = s;
       break;
     }
-    plan.streamline = streamline.tracer == StreamlineTracer::kFlux
-                          ? trace_flux_streamline(grid, plan.field, sensor_position,
-                                                  field::NeumannForm::kMirror, streamline)
-                          : follow_streamline(grid, plan.field, sensor_position, streamline);
+    const bool flux = streamline.tracer == StreamlineTracer::kFlux;
+    plan.streamline = flux ? trace_flux_streamline(grid, plan.field, sensor_position,
+                                                   field::NeumannForm::kMirror, streamline)
+                           : follow_streamline(grid, plan.field, sensor_position, streamline);
     // Every step not taken through the flux counts: the guards' discrete steps, and the
     // gradient tracer's corner turns.
     plan.total_fallbacks += plan.streamline.fallbacks + plan.streamline.corner_turns;
-    if (plan.streamline.reached_frontier || attempt == streamline.max_tightenings) break;
+    // The flux path is good when the solve balances the flux of every cell it passes.
+    const bool resolved =
+        !flux || streamline.path_balance_ratio <= 0.0 ||
+        worst_path_balance(plan.field, plan.streamline, field::NeumannForm::kMirror) <=
+            streamline.path_balance_ratio;
+    if ((plan.streamline.reached_frontier && resolved) || attempt == streamline.max_tightenings) {
+      break;
+    }
     params = tighten(params, streamline.tighten_factor);
     retry_start = plan.field;
     warm = &retry_start;

@@ -63,6 +63,9 @@ void StreamlineParams::validate() const {
     throw InvalidArgument("streamline.max_tightenings must be in 0..20, got " +
                           std::to_string(max_tightenings));
   }
+  if (!(std::isfinite(path_balance_ratio) && path_balance_ratio >= 0.0)) {
+    throw InvalidArgument("streamline.path_balance_ratio must be >= 0");
+  }
   if (!(tighten_factor > 0.0 && tighten_factor < 1.0)) {
     throw InvalidArgument("streamline.tighten_factor must be in (0, 1), got " +
                           std::to_string(tighten_factor));

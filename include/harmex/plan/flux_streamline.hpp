@@ -36,4 +36,10 @@ Streamline trace_flux_streamline(const map::DenseGrid& grid, const field::Harmon
                                  const Eigen::Vector3d& start, field::NeumannForm form,
                                  const StreamlineParams& params = {});
 
+/// The worst flux balance along a traced path: over the interior cells in s.cells, the
+/// largest |sum of the face fluxes| / (sum of the outflows). 0 on an exactly converged
+/// field; what plan_harmonic_path compares with StreamlineParams::path_balance_ratio.
+double worst_path_balance(const field::HarmonicField& field, const Streamline& s,
+                          field::NeumannForm form);
+
 }  // namespace harmex::plan

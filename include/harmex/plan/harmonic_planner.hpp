@@ -13,15 +13,14 @@
 
 namespace harmex::plan {
 
-/// The solve the planner runs. Tighter than SolverParams' 1e-6 (the benchmark's equal-accuracy
-/// target): far from the sensor phi falls to 1e-3..1e-12 of its source value (1/r decay in
-/// 3D), and a field converged only to 1e-6 of ||b|| there has gradients of the wrong sign, so
-/// the streamline wanders along walls and stalls; on paper_room_51, 1e-10 gave 2 streamline
-/// fallbacks in 600 scans where 1e-6 gave 94 in 1000, and 91% coverage at 600 scans instead
-/// of 71%.
+/// The solve the planner runs: SolverParams' relative residual of 1e-6, sized to what the
+/// flux streamline needs by StreamlineParams::path_balance_ratio (plan_harmonic_path solves
+/// tighter where a cell the path crosses does not balance its flux: far from the sensor phi
+/// falls to 1e-12 of its source value and a residual measured against the whole field
+/// cannot resolve it there). The gradient tracer has no such check and wants 1e-10.
 inline field::SolverParams exploration_solver_params() {
   field::SolverParams p;
-  p.tolerance = 1e-10;
+  p.tolerance = 1e-6;
   return p;
 }
 

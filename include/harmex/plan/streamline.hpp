@@ -61,6 +61,11 @@ struct StreamlineParams {
   /// this many times.
   int max_tightenings = 3;
   double tighten_factor = 1e-2;
+  /// Flux tracer, plan_harmonic_path: the solve is good enough for the path when every
+  /// interior cell the path passes balances its flux to this fraction of its outflow
+  /// (|sum_j F_ij| <= ratio x sum of the outflows, the stopping rule sized to what the
+  /// tracer reads); else it re-solves tighter (max_tightenings, tighten_factor). 0: off.
+  double path_balance_ratio = 1e-2;
 
   /// Throws InvalidArgument naming the field.
   void validate() const;
@@ -85,6 +90,8 @@ struct Streamline {
   /// centre of a symmetric cell), by 1e-9 of a cell; not a fallback.
   int ties = 0;
   int steps = 0;  ///< steps (RK4), or cells traced (flux)
+  /// Flux tracer: the cells the path passes through, in order (the last the target).
+  std::vector<map::CellIndex> cells;
   /// Diagnostics: the smallest phi and relative gradient met along the continuous path.
   double min_phi = 1.0;
   double min_relative_gradient = 1.0;
