@@ -6,7 +6,9 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
@@ -31,7 +33,9 @@ struct ExploreOptions {
   std::string world = "paper_room";
   std::string planner = "harmonic";
   std::uint64_t seed = 0;
-  SettingsOptions settings;  ///< --config, --set
+  SettingsOptions settings;   ///< --config, --set
+  std::vector<double> start;  ///< --start X Y Z: overrides the world's start position
+  std::optional<double> yaw_deg, pitch_deg;  ///< --yaw, --pitch: override the world's
   // The dedicated flags: shorthands for explorer and stereo keys (run_config).
   int max_scans = explore::ExplorerParams{}.max_scans;
   double time_limit_s = 0.0;
@@ -186,6 +190,22 @@ io::RunInfo run_info(const ExploreOptions& o, const sim::WorldSpec& spec,
   return info;
 }
 
+/// The world's start pose, or the one --start, --yaw and --pitch give: inside the bounds
+/// and not inside a solid, or an InvalidArgument (exit 2) that says which.
+void override_start(const ExploreOptions& o, const sim::World& world, sim::WorldSpec& spec) {
+  if (o.yaw_deg) spec.start.yaw_deg = *o.yaw_deg;
+  if (o.pitch_deg) spec.start.pitch_deg = *o.pitch_deg;
+  if (o.start.empty()) return;
+  const Eigen::Vector3d p(o.start[0], o.start[1], o.start[2]);
+  std::ostringstream at;
+  at << "--start: (" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  if (!p.allFinite() || !spec.bounds.contains(p)) {
+    throw InvalidArgument(at.str() + " is outside the world's bounds");
+  }
+  if (world.is_inside_solid(p)) throw InvalidArgument(at.str() + " is inside a solid");
+  spec.start.position = p;
+}
+
 int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
   check_sensor_options(o);
   const std::string world_file = resolve_world(o.world);
@@ -194,6 +214,7 @@ int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
   spec.mode_2d = config.explorer.mode_2d;
   spec.camera = config.camera;
   const sim::World world = sim::World::build(spec);
+  override_start(o, world, spec);
   const sim::GroundTruth truth(world);
   sim::DepthCamera camera(world, spec.camera, o.seed);
   sim::StereoCamera stereo_camera(world, spec.camera, o.seed);
@@ -271,6 +292,10 @@ void add_explore_command(CLI::App& app, int& exit_code) {
                   "Look at a frontier cell from this far short of it (m; 0: from inside it)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_option("--start", opts->start, "Start position X Y Z (m; default: the world's)")
+      ->expected(3);
+  sub->add_option("--yaw", opts->yaw_deg, "Start yaw (deg; default: the world's)");
+  sub->add_option("--pitch", opts->pitch_deg, "Start pitch (deg; default: the world's)");
   sub->add_flag("--look-along-path", opts->look_along_path,
                 "On the way, always look along the path (default: at the target once in sight)");
   auto* flag_2d =

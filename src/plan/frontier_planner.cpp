@@ -141,10 +141,7 @@ int FrontierPlanner::score_impl(const DenseGrid& grid, const Eigen::Vector3d& po
 PlanResult FrontierPlanner::plan(const PlanRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanningStart ps = begin_plan(request, "frontier");
-  if (ps.done) {
-    ps.done->solve_time_s = seconds_since(t0);
-    return *ps.done;
-  }
+  if (ps.done) return *ps.done;
   const DenseGrid& grid = request.grid;
   PlanResult result;
   result.path = {request.sensor_position};

@@ -60,10 +60,7 @@ Eigen::Vector3d NearestFrontierPlanner::view_direction(const DenseGrid& grid,
 PlanResult NearestFrontierPlanner::plan(const PlanRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanningStart ps = begin_plan(request, "nearest-frontier");
-  if (ps.done) {
-    ps.done->solve_time_s = seconds_since(t0);
-    return *ps.done;
-  }
+  if (ps.done) return *ps.done;
   const DenseGrid& grid = request.grid;
   PlanResult result;
   result.path = {request.sensor_position};

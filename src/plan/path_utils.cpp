@@ -1,5 +1,7 @@
 #include "harmex/plan/path_utils.hpp"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -97,7 +99,10 @@ bool path_is_free(const DenseGrid& grid, const std::vector<Eigen::Vector3d>& pat
   return true;
 }
 
-PlanningStart begin_plan(const PlanRequest& request, const std::string& planner) {
+namespace {
+
+// The opening itself (begin_plan times it).
+PlanningStart open_plan(const PlanRequest& request, const std::string& planner) {
   if (!request.sensor_position.allFinite()) {
     throw InvalidArgument(planner + " planner: the sensor position has a NaN");
   }
@@ -129,6 +134,18 @@ PlanningStart begin_plan(const PlanRequest& request, const std::string& planner)
     ps.done->target = *start;
     ps.done->goal_view_direction = into_unknown(grid, *start);
     ps.done->message = "the sensor's cell is a frontier: looking into it";
+  }
+  return ps;
+}
+
+}  // namespace
+
+PlanningStart begin_plan(const PlanRequest& request, const std::string& planner) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanningStart ps = open_plan(request, planner);
+  if (ps.done) {
+    ps.done->solve_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return ps;
 }

@@ -155,4 +155,27 @@ TEST(CliExplore, ReportDrawsThePngsOfARealRun) {
   EXPECT_GE(fields, 1);
 }
 
+
+TEST(Cli, StartOverridesTheWorldsAndABadOneExitsTwo) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "harmex_cli_start").string();
+  const CliRun r =
+      harmex("explore --quiet --max-scans 2 --start 1.1 1.3 1.5 --yaw 30 --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream path(dir + "/path.csv");
+  std::string header, first;
+  std::getline(path, header);
+  std::getline(path, first);
+  EXPECT_EQ(first.rfind("1.1,1.3,1.5,30,", 0), 0u) << first;
+  for (const auto& [args, why] : std::vector<std::pair<std::string, std::string>>{
+           {"--start 100 1 1", "outside the world's bounds"},
+           {"--start 1 1 0.1", "inside a solid"},
+           {"--start 1 1", "--start"}}) {
+    const CliRun bad = harmex("explore --quiet " + args + " --out " + dir);
+    EXPECT_EQ(bad.exit_code, 2) << args;
+    EXPECT_NE(bad.output.find(why), std::string::npos) << args << ": " << bad.output;
+    EXPECT_EQ(count_lines(bad.output), 1) << bad.output;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
