@@ -155,7 +155,6 @@ TEST(CliExplore, ReportDrawsThePngsOfARealRun) {
   EXPECT_GE(fields, 1);
 }
 
-
 TEST(Cli, StartOverridesTheWorldsAndABadOneExitsTwo) {
   const std::string dir = (std::filesystem::temp_directory_path() / "harmex_cli_start").string();
   const CliRun r =
