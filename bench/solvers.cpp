@@ -141,6 +141,14 @@ void bench_case(const Case& c, bool quick) {
   rows.push_back(run("multigrid + GMRES", c.grid, c.sensor, gm, reps));
   rows.push_back(
       run_reused("  ... reused workspace", c.grid, c.sensor, c.moved_sensor, gm, reps, ws));
+  // The finite-volume wall (SolverParams::neumann face, another discrete problem): V-cycles,
+  // and CG with the symmetric cycle (the face form's matrix is symmetric).
+  field::SolverParams face = mg;
+  face.neumann = field::NeumannForm::kFace;
+  rows.push_back(run("multigrid cycles, face walls", c.grid, c.sensor, face, reps));
+  field::SolverParams face_cg = face;
+  face_cg.multigrid.krylov = field::Krylov::kCg;
+  rows.push_back(run("multigrid + CG, face walls", c.grid, c.sensor, face_cg, reps));
   // Warm starts the explorer sees: the same map re-solved tighter (from the paper-rule field),
   // the sensor moved about 1 m (replan after a move), and the map grown (other dims/origin).
   rows.push_back(run("multigrid warm: from paper field", c.grid, c.sensor, mg, reps, &paper_field));

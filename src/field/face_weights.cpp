@@ -4,16 +4,6 @@
 
 namespace harmex::field {
 
-const char* to_string(NeumannForm form) {
-  switch (form) {
-    case NeumannForm::kMirror:
-      return "mirror";
-    case NeumannForm::kFace:
-      return "face";
-  }
-  return "unknown";
-}
-
 FaceWeights face_weights(const HarmonicField& field, const map::CellIndex& c, NeumannForm form) {
   FaceWeights w{};
   const int axes = field.is_2d() ? 2 : 3;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "harmex/core/error.hpp"
+#include "harmex/field/face_weights.hpp"
 #include "harmex/map/frontier.hpp"
 
 namespace harmex::field {
@@ -82,30 +83,21 @@ std::size_t HarmonicField::count(CellRole role) const {
   return static_cast<std::size_t>(std::count(roles_.begin(), roles_.end(), role));
 }
 
-double HarmonicField::stencil_average(const map::CellIndex& c) const {
-  const int axes = is_2d() ? 2 : 3;
+double HarmonicField::stencil_average(const map::CellIndex& c, NeumannForm form) const {
+  // The weights of the operator's row (face_weights: the one rule), so a converged interior
+  // cell equals its weighted mean whichever form it was solved with.
+  const FaceWeights w = face_weights(*this, c, form);
   double sum = 0.0;
   double weight = 0.0;
-  for (int a = 0; a < axes; ++a) {
-    const map::CellIndex p = c + map::kFaceNeighbours[2 * a];
-    const map::CellIndex m = c + map::kFaceNeighbours[2 * a + 1];
-    const bool hp = in_domain(role(p));
-    const bool hm = in_domain(role(m));
-    if (hp && hm) {
-      sum += phi(p) + phi(m);
-    } else if (hp) {
-      sum += 2.0 * phi(p);  // Eq. (9): the missing neighbour mirrors this one
-    } else if (hm) {
-      sum += 2.0 * phi(m);
-    } else {
-      continue;  // both missing: the axis drops out of the average
-    }
-    weight += 2.0;
+  for (int k = 0; k < 6; ++k) {
+    if (w[k] == 0.0) continue;
+    sum += w[k] * phi(c + map::kFaceNeighbours[k]);
+    weight += w[k];
   }
   return weight > 0.0 ? sum / weight : std::numeric_limits<double>::quiet_NaN();
 }
 
-Eigen::Vector3d HarmonicField::cell_gradient(const map::CellIndex& c) const {
+Eigen::Vector3d HarmonicField::cell_gradient(const map::CellIndex& c, NeumannForm form) const {
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
   const int axes = is_2d() ? 2 : 3;
   const double v = phi(c);
@@ -122,8 +114,12 @@ Eigen::Vector3d HarmonicField::cell_gradient(const map::CellIndex& c) const {
       g[a] = (phi(p) - v) / cell_m_;  // open toward unknown space: one-sided
     } else if (hm && rp == CellRole::kUnknown) {
       g[a] = (v - phi(m)) / cell_m_;
+    } else if (form == NeumannForm::kFace && (hp || hm)) {
+      // The face form's fictitious wall value is the cell's own: zero flux through the face.
+      g[a] = hp ? (phi(p) - v) / (2.0 * cell_m_) : (v - phi(m)) / (2.0 * cell_m_);
     }
-    // Otherwise a wall on one side mirrors the other (Eq. (9)): zero normal derivative.
+    // Otherwise (kMirror) a wall on one side mirrors the other (Eq. (9)): zero normal
+    // derivative.
   }
   return g;
 }

@@ -31,6 +31,41 @@ void group_members(const std::vector<int>& group, int ngroups, std::vector<int>&
   for (std::size_t i = 0; i < group.size(); ++i) members[fill[group[i]]++] = static_cast<int>(i);
 }
 
+// Under the face form the fine links weigh the same both ways, so the network construction
+// gives G_JK = G_KJ on every level in exact arithmetic (the same fine links, the same end
+// positions, seen from either side), but it sums them in another order from each side. The
+// mean of the two makes the level symmetric bit for bit, as CG's preconditioner needs; the
+// diagonal is then the row's sum again (links and Dirichlet contacts). Returns the entries
+// touched.
+double symmetrise(Csr& c, const std::vector<int>& contact_ptr,
+                  const std::vector<double>& contact_g) {
+  double touched = 0.0;
+  for (int J = 0; J < c.n; ++J) {
+    for (int q = c.ptr[J]; q < c.ptr[J + 1]; ++q) {
+      const int K = c.col[q];
+      if (K <= J) continue;
+      const auto begin = c.col.begin() + c.ptr[K];
+      const auto end = c.col.begin() + c.ptr[K + 1];
+      const auto at = std::find(begin, end, J);
+      assert(at != end);  // a link J -> K has its K -> J
+      const std::size_t back = static_cast<std::size_t>(at - c.col.begin());
+      const double mean = 0.5 * (c.w[q] + c.w[back]);
+      c.w[q] = mean;
+      c.w[back] = mean;
+      touched += static_cast<double>(c.ptr[K + 1] - c.ptr[K]);
+    }
+  }
+  for (int J = 0; J < c.n; ++J) {
+    double d = 0.0;
+    for (int q = c.ptr[J]; q < c.ptr[J + 1]; ++q) d += c.w[q];
+    for (int q = contact_ptr[J]; q < contact_ptr[J + 1]; ++q) d += contact_g[q];
+    c.diag[J] = d;
+    c.inv_diag[J] = d > 0.0 ? 1.0 / d : 0.0;
+  }
+  c.symmetric = true;
+  return touched + c.entries();
+}
+
 }  // namespace
 
 Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params,
@@ -41,6 +76,15 @@ Multigrid::Multigrid(const DomainOperator& op, const MultigridParams& params,
 void Multigrid::build(const DomainOperator& op, const MultigridParams& params,
                       double& setup_entries) {
   params_ = params;
+  // CG's cycle (see multigrid.hpp); it is symmetric only on a symmetric operator, which
+  // SolverParams::validate guarantees (krylov cg needs the face form).
+  symmetric_cycle_ = params.krylov == Krylov::kCg;
+  assert(!symmetric_cycle_ || op.a.symmetric);
+  omega_ = symmetric_cycle_ ? params.cg.smoother_omega : params.smoother_omega;
+  linear_ = symmetric_cycle_ ? params.cg.linear_interpolation : params.linear_interpolation;
+  // The constant P's transpose is the sum restriction itself (bit for bit: a sum of r
+  // times 1), so only a linear P needs its transpose stored.
+  transpose_restriction_ = symmetric_cycle_ && linear_;
   lu_.reset();
   dense_lu_.reset();
   lu_entries_ = 0.0;
@@ -96,6 +140,11 @@ void Multigrid::build(const DomainOperator& op, const MultigridParams& params,
     f.p_ptr.clear();
     f.p_col.clear();
     f.p_w.clear();
+  }
+  if (transpose_restriction_) {
+    for (int l = 0; l + 1 < levels_in_use_; ++l) {
+      transpose_prolongation(levels_[l], levels_[l + 1].own.n, setup_entries);
+    }
   }
   for (int l = 1; l < levels_in_use_; ++l) {
     Level& lev = levels_[l];
@@ -171,6 +220,9 @@ std::size_t Multigrid::reserved_bytes() const {
     add(l.p_ptr);
     add(l.p_col);
     add(l.p_w);
+    add(l.pt_ptr);
+    add(l.pt_col);
+    add(l.pt_w);
     bytes += l.x.bytes() + l.b.bytes() + l.r.bytes();
   }
   return bytes;
@@ -268,6 +320,7 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) {
   //    one pass over the members' links.
   Csr& c = coarse.own;
   c.n = nc;
+  c.symmetric = false;  // until symmetrise() (the arrays may hold an earlier build's level)
   c.ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
   c.diag.assign(nc, 0.0);
   c.inv_diag.assign(nc, 0.0);
@@ -287,7 +340,7 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) {
   fine.p_w.reserve(static_cast<std::size_t>(n) * 4);
   std::vector<int>& marker = marker_;
   marker.assign(nc, -1);
-  const bool linear = params_.linear_interpolation;
+  const bool linear = linear_;
   // Per coarse entry: the summed link weight and the weighted positions of the linked
   // unknowns on either side; per contact slot: the summed conductance and position.
   std::vector<double>& end_j = end_j_;
@@ -435,12 +488,36 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) {
   // One pass over the stencil; contacts; the rows of P written.
   setup_entries += a.entries() + 2.0 * static_cast<double>(fine.contact_slot.size()) +
                    2.0 * static_cast<double>(fine.p_col.size()) + n;
+  if (a.symmetric) setup_entries += symmetrise(c, coarse.contact_ptr, coarse.contact_g);
 }
 
-void Multigrid::smooth(const Level& l, CVec b, Vec x, int sweeps, double& entries) const {
+void Multigrid::transpose_prolongation(Level& fine, int coarse_n, double& setup_entries) {
+  // P's rows are in member order; P^T's row J lists (unknown, weight) of every fine row
+  // whose interpolation reads J, so restricting is a gather (parallel, no write conflicts).
+  fine.pt_ptr.assign(static_cast<std::size_t>(coarse_n) + 1, 0);
+  for (const int J : fine.p_col) ++fine.pt_ptr[J + 1];
+  for (int J = 0; J < coarse_n; ++J) fine.pt_ptr[J + 1] += fine.pt_ptr[J];
+  fine.pt_col.resize(fine.p_col.size());
+  fine.pt_w.resize(fine.p_col.size());
+  fill_.assign(fine.pt_ptr.begin(), fine.pt_ptr.end() - 1);
+  const int n = static_cast<int>(fine.members.size());
+  for (int m = 0; m < n; ++m) {
+    for (int k = fine.p_ptr[m]; k < fine.p_ptr[m + 1]; ++k) {
+      const int at = fill_[fine.p_col[k]]++;
+      fine.pt_col[at] = fine.members[m];
+      fine.pt_w[at] = fine.p_w[k];
+    }
+  }
+  setup_entries += 3.0 * static_cast<double>(fine.p_col.size()) + coarse_n;
+}
+
+void Multigrid::smooth(const Level& l, CVec b, Vec x, int sweeps, double& entries,
+                       Order order) const {
+  const std::vector<int>& first = order == Order::kRedBlack ? *l.red : *l.black;
+  const std::vector<int>& second = order == Order::kRedBlack ? *l.black : *l.red;
   for (int s = 0; s < sweeps; ++s) {
-    relax_rows(*l.a, *l.red, b, x, params_.smoother_omega, false);
-    relax_rows(*l.a, *l.black, b, x, params_.smoother_omega, false);
+    relax_rows(*l.a, first, b, x, omega_, false);
+    relax_rows(*l.a, second, b, x, omega_, false);
   }
   entries += sweeps * l.a->entries();
 }
@@ -453,24 +530,36 @@ double Multigrid::smooth_residual(const Level& l, CVec b, Vec x, int sweeps, Vec
     return norm * norm;
   }
   smooth(l, b, x, sweeps - 1, entries);
-  relax_rows(*l.a, *l.red, b, x, params_.smoother_omega, false);
-  double sq = relax_rows_residual(*l.a, *l.black, b, x, params_.smoother_omega, r);
+  relax_rows(*l.a, *l.red, b, x, omega_, false);
+  double sq = relax_rows_residual(*l.a, *l.black, b, x, omega_, r);
   sq += residual_rows(*l.a, *l.red, b, x, r);
   // The sweep, the black rows' residual stored, the red rows' residual pass.
   entries += l.a->entries() + static_cast<double>(l.black->size()) + l.red_entries;
   return sq;
 }
 
-void Multigrid::restrict_to(int l, CVec r) const {
+void Multigrid::restrict_to(int l, CVec r, double& entries) const {
   const Level& f = levels_[l];
   const int nc = levels_[l + 1].a->n;
   double* cb = levels_[l + 1].b.view(nc).data();
+  if (transpose_restriction_) {
+    // R = P^T: with the adjoint smoothing and symmetric levels, the cycle is symmetric.
+#pragma omp parallel for schedule(static) if (nc >= kParallelMinRows)
+    for (int J = 0; J < nc; ++J) {
+      double s = 0.0;
+      for (int k = f.pt_ptr[J]; k < f.pt_ptr[J + 1]; ++k) s += f.pt_w[k] * r[f.pt_col[k]];
+      cb[J] = s;
+    }
+    entries += static_cast<double>(f.pt_col.size());
+    return;
+  }
 #pragma omp parallel for schedule(static) if (nc >= kParallelMinRows)
   for (int J = 0; J < nc; ++J) {
     double s = 0.0;
     for (int m = f.member_ptr[J]; m < f.member_ptr[J + 1]; ++m) s += r[f.members[m]];
     cb[J] = s;
   }
+  entries += f.a->n;
 }
 
 void Multigrid::prolong_add(int l, Vec x, double& entries) const {
@@ -502,7 +591,13 @@ void Multigrid::coarsest_solve(CVec b, Vec x, double& entries) const {
     entries += lu_entries_;
     return;
   }
-  smooth(levels_[levels_in_use_ - 1], b, x, coarsest_sweeps_, entries);
+  const Level& last = levels_[levels_in_use_ - 1];
+  if (symmetric_cycle_) {  // forward, then backward: a symmetric approximate inverse
+    smooth(last, b, x, coarsest_sweeps_ / 2, entries);
+    smooth(last, b, x, coarsest_sweeps_ / 2, entries, Order::kBlackRed);
+    return;
+  }
+  smooth(last, b, x, coarsest_sweeps_, entries);
 }
 
 void Multigrid::vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) const {
@@ -513,9 +608,10 @@ void Multigrid::vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) c
     return;
   }
   const int n = lev.a->n;
-  smooth_residual(lev, b, x, params_.pre_smoothing, lev.r.view(n), entries);
-  restrict_to(l, lev.r.view(n));
-  entries += n;
+  // The symmetric cycle: the same sweeps before and after, the colours reversed after.
+  const int pre = symmetric_cycle_ ? params_.cg.smoothing : params_.pre_smoothing;
+  smooth_residual(lev, b, x, pre, lev.r.view(n), entries);
+  restrict_to(l, lev.r.view(n), entries);
   const Level& next = levels_[l + 1];
   // W-cycles below level 1 only (see MultigridParams::cycle_index); the coarsest is exact.
   const int visits = l >= 1 && l + 2 < levels() ? params_.cycle_index : 1;
@@ -523,7 +619,11 @@ void Multigrid::vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) c
     vcycle(l + 1, next.b.view(next.a->n), next.x.view(next.a->n), v == 0, entries);
   }
   prolong_add(l, x, entries);
-  smooth(lev, b, x, params_.post_smoothing, entries);
+  if (symmetric_cycle_) {
+    smooth(lev, b, x, pre, entries, Order::kBlackRed);
+  } else {
+    smooth(lev, b, x, params_.post_smoothing, entries);
+  }
 }
 
 double Multigrid::correct(CVec b, Vec r, Vec x, double& entries) const {
@@ -538,8 +638,7 @@ double Multigrid::correct(CVec b, Vec r, Vec x, double& entries) const {
     }
     return std::sqrt(smooth_residual(top, b, x, sweeps, r, entries));
   }
-  restrict_to(0, r);
-  entries += top.a->n;
+  restrict_to(0, r, entries);
   const Level& next = levels_[1];
   vcycle(1, next.b.view(next.a->n), next.x.view(next.a->n), true, entries);
   prolong_add(0, x, entries);

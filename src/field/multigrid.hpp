@@ -12,9 +12,9 @@
 //
 // Coarse operator: a resistor network on the pieces (a finite-volume rediscretisation),
 // built in one pass over the fine links. The fine links from piece J to piece K are in
-// parallel (summed weight S, Eq. (8)'s 1 or Eq. (9)'s mirrored 2 at the finest level), in
-// series with the pieces themselves from their centroids to the linked unknowns, each a bar
-// of length e over cross-section A (cells / extent along the axis):
+// parallel (summed weight S, Eq. (8)'s 1, Eq. (9)'s mirrored 2 or the face form's 1 at the
+// finest level), in series with the pieces themselves from their centroids to the linked
+// unknowns, each a bar of length e over cross-section A (cells / extent along the axis):
 //   G_JK = 1 / (e_J / A_J + 1 / S + e_K / A_K).
 // Between full 2x2x2 pieces that is the 7-point stencil at twice the spacing (S = 4,
 // e = 1/2, A = 4: G = 2, the sum of eight Eq. (8) rows at spacing 2h), along a 1-cell
@@ -25,7 +25,12 @@
 // (axis, side) likewise, without the far side. The diagonal is the row's sum: each level is
 // a diagonally dominant M-matrix whose rows sum to zero away from Dirichlet cells (a
 // constant in a Neumann pocket is in its null space, as on the finest level) and, like the
-// finest level, non-symmetric where Eq. (9) doubles a weight.
+// finest level, non-symmetric where Eq. (9) doubles a weight. Under the face form the network
+// is symmetric on every level (the same links seen from either side); the two sums are
+// averaged so it is bit for bit. The network is the finite-volume picture of the face form
+// itself (a wall face carries no flux on every level), so the V-cycle contracts better with
+// it than with Eq. (9) (to 1e-6: room 34 work units against 39, geb079 48 against 53, the 3D
+// comb 87 against 106).
 //
 // Transfers: restriction sums the residual over a piece (consistent with the summed rows
 // above; the transpose of the prolongation contracted worse, 0.36 against 0.26 per cycle on
@@ -37,6 +42,13 @@
 // link weight; toward a Dirichlet contact the same share toward 0 (the error vanishes
 // there); toward a wall nothing (zero normal derivative). Smoother: red-black
 // Gauss-Seidel (over-relaxed, see MultigridParams). Coarsest level: dense or sparse LU.
+//
+// The symmetric cycle (conjugate gradients' preconditioner, krylov = kCg, face form only):
+// the restriction is P^T (the sum itself for the constant P it uses by default), the
+// post-smoothing the pre-smoothing's adjoint (the same sweeps, black before red), every
+// level symmetric and the coarsest solve exact (or forward then backward sweeps), so the
+// cycle is a symmetric operator; red-black sweeps with omega in (0, 2) keep it positive
+// definite. See SymmetricCycleParams for its settings.
 //
 // Measured (bench/solvers.cpp): a V(1,1) cycle contracts about 0.22 on the 51^3 room and
 // 0.45 on geb079 (0.32 and 0.54 with smoother_omega 1.1), V(1,2) 0.12 and 0.20 on average
@@ -92,8 +104,12 @@ class Multigrid {
   /// r and returns its norm (the last half-sweep gives half of it for free, see
   /// smooth_residual). Adds entries touched.
   double correct(CVec b, Vec r, Vec x, double& entries) const;
-  /// One V(pre, post) cycle from a zero guess: x ~ A^-1 b (the Krylov preconditioner).
+  /// One cycle from a zero guess: x ~ A^-1 b (the Krylov preconditioner). V(pre, post); with
+  /// params.krylov = kCg the symmetric cycle (see the header comment).
   void precondition(CVec b, Vec x, double& entries) const;
+  /// True when precondition() is the symmetric cycle (CG's): the hierarchy was built with
+  /// krylov = kCg on a symmetric operator.
+  bool symmetric_cycle() const { return symmetric_cycle_; }
 
  private:
   struct Level {
@@ -130,21 +146,35 @@ class Multigrid {
     std::vector<int> member_ptr, members;  // coarse unknown -> its unknowns
     std::vector<int> p_ptr, p_col;         // P in compressed rows, in member order
     std::vector<double> p_w;
+    // P^T in compressed rows by coarse unknown (the symmetric cycle's restriction only).
+    std::vector<int> pt_ptr, pt_col;
+    std::vector<double> pt_w;
     mutable Buffer x, b, r;  // work vectors (x, b: this level's problem), a->n used
   };
 
+  /// The order of the colours within a sweep: the symmetric cycle's post-smoothing runs
+  /// its pre-smoothing backwards (the adjoint sweep), so the cycle is a symmetric operator.
+  enum class Order { kRedBlack, kBlackRed };
+
   void coarsen(Level& fine, Level& coarse, double& setup_entries);
-  void smooth(const Level& l, CVec b, Vec x, int sweeps, double& entries) const;
+  void transpose_prolongation(Level& fine, int coarse_n, double& setup_entries);
+  void smooth(const Level& l, CVec b, Vec x, int sweeps, double& entries,
+              Order order = Order::kRedBlack) const;
   /// smooth(), then r = b - A x; returns ||r||^2. The last black half-sweep yields the black
   /// rows' residual as it updates them, so only the red rows need a residual pass: half a
   /// sweep instead of one.
   double smooth_residual(const Level& l, CVec b, Vec x, int sweeps, Vec r, double& entries) const;
-  void restrict_to(int l, CVec r) const;
+  void restrict_to(int l, CVec r, double& entries) const;
   void prolong_add(int l, Vec x, double& entries) const;
   void vcycle(int l, CVec b, Vec x, bool zero_guess, double& entries) const;
   void coarsest_solve(CVec b, Vec x, double& entries) const;
 
   MultigridParams params_;
+  bool symmetric_cycle_ = false;
+  // The cycle's settings once the kind is known (params_ or params_.cg).
+  double omega_ = 1.0;
+  bool linear_ = true;
+  bool transpose_restriction_ = false;  // R = P^T gathered from pt_*; else the sum
   // levels_[0, levels_in_use_) are this build's; any further ones keep an earlier, deeper
   // build's arrays for the next build.
   std::vector<Level> levels_;

@@ -1,17 +1,20 @@
 // The multigrid solve: V-cycles alone by default (handing over to GMRES when a cycle stops
-// contracting), GMRES (restarted, right-preconditioned by one V-cycle), or Eigen's BiCGStab.
+// contracting), GMRES (restarted, right-preconditioned by one V-cycle), Eigen's BiCGStab, or
+// under the face form conjugate gradients (conjugate_gradient.cpp, GMRES if CG stalls).
 //
-// Why not CG: the mirrored Neumann stencil is non-symmetric (Eq. (9) weighs a wall cell's
-// neighbour 2, that neighbour weighs it back 1), so CG's optimality and even its convergence
-// are lost. Right preconditioning keeps the true residual ||b - A x|| the quantity the Krylov
-// method minimises (GMRES) or tracks (BiCGStab), so the stop test means the same as for the
-// other solvers. Where the V-cycle leaves a few slow, localised modes (dead-end pockets
-// behind narrow channels, a chain of 1-cell doorways) GMRES removes them in a few iterations
-// at one cycle each, so V-cycles alone hand over to GMRES when a cycle contracts less than
-// switch_to_krylov_above; where the cycle contracts well (the room, geb079) GMRES's extra
-// product and orthogonalisation per cycle cost more than they save. BiCGStab needs two
-// cycles per iteration and Eigen's broke down on geb079 (it falls back to GMRES).
+// Why not CG under Eq. (9): the mirrored Neumann stencil is non-symmetric (Eq. (9) weighs a
+// wall cell's neighbour 2, that neighbour weighs it back 1), so CG's optimality and even its
+// convergence are lost; SolverParams::validate refuses the pair. Right preconditioning keeps
+// the true residual ||b - A x|| the quantity the Krylov method minimises (GMRES) or tracks
+// (BiCGStab), so the stop test means the same as for the other solvers. Where the V-cycle
+// leaves a few slow, localised modes (dead-end pockets behind narrow channels, a chain of
+// 1-cell doorways) GMRES removes them in a few iterations at one cycle each, so V-cycles
+// alone hand over to GMRES when a cycle contracts less than switch_to_krylov_above; where the
+// cycle contracts well (the room, geb079) GMRES's extra product and orthogonalisation per
+// cycle cost more than they save. BiCGStab needs two cycles per iteration and Eigen's broke
+// down on geb079 (it falls back to GMRES).
 #include <Eigen/IterativeLinearSolvers>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -292,7 +295,16 @@ SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, do
   }
   if (use_krylov && rel > tol && run.iterations < max_it) {
     double true_rel = rel;
-    if (params.multigrid.krylov == Krylov::kBiCGStab) {
+    if (params.multigrid.krylov == Krylov::kCg) {
+      assert(op.a.symmetric && mg.symmetric_cycle());
+      run.iterations +=
+          conjugate_gradient(op, mg, tol, max_it - run.iterations, x, r, ws, run.entries, true_rel);
+      if (std::isfinite(true_rel) && true_rel > tol && run.iterations < max_it) {
+        // CG stopped short of the target with iterations left (a breakdown, or restarts
+        // used up): GMRES goes on from its x and residual with the same cycle.
+        run.message = "multigrid: CG stalled at " + std::to_string(true_rel) + "; GMRES took over";
+      }
+    } else if (params.multigrid.krylov == Krylov::kBiCGStab) {
       run.iterations += bicgstab(op, mg, tol, max_it - run.iterations, x, r, run.entries, true_rel,
                                  run.last_change);
       if (true_rel > tol) {
@@ -310,7 +322,7 @@ SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, do
   run.final_rel = rel;  // b - A x of the returned x (NaN: solve_dirichlet recomputes)
   if (!std::isfinite(rel)) {
     run.status = SolveStatus::kBreakdown;
-    run.message = "multigrid: BiCGStab broke down";
+    run.message = "multigrid: the Krylov iteration broke down (the residual became NaN)";
   } else if (rel <= tol) {
     run.status = SolveStatus::kConverged;
   } else {

@@ -2,10 +2,12 @@
 //
 // Row i of the system (one per interior cell) is Eq. (8) times its weight sum:
 //   d_i phi_i - sum_j w_ij phi_j = b_i,
-// per axis: two domain neighbours weigh 1 each, one weighs 2 (the mirrored wall value of
-// Eq. (9)), none drops the axis; d_i is the sum of the weights; Dirichlet neighbours move to
-// b_i. The matrix is a non-symmetric M-matrix (a wall-side cell weighs its neighbour 2, the
-// neighbour weighs it 1), irreducibly diagonally dominant, so nonsingular.
+// with field::face_weights' weights (the assembly inlines the same rule): per axis two
+// domain neighbours weigh 1 each; one weighs 2 under the mirror of Eq. (9), 1 under the face
+// form; none drops the axis. d_i is the sum of the weights; Dirichlet neighbours move to
+// b_i. Under Eq. (9) the matrix is a non-symmetric M-matrix (a wall-side cell weighs its
+// neighbour 2, the neighbour weighs it 1); under the face form a symmetric one (every link
+// weighs 1 both ways). Either is irreducibly diagonally dominant, so nonsingular.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "harmex/field/harmonic_field.hpp"
+#include "harmex/field/neumann_form.hpp"
 
 namespace harmex::field::detail {
 
@@ -26,6 +29,8 @@ struct Csr {
   std::vector<double> diag;
   std::vector<double> inv_diag;
   std::vector<std::uint8_t> axis;  ///< per entry, the axis (0..2) the link runs along
+  /// A == A^T exactly (bit for bit): the face form, and every multigrid level built from it.
+  bool symmetric = false;
   /// Stencil entries touched by one sweep (diagonal included): the work-unit yardstick.
   double entries() const { return static_cast<double>(n) + static_cast<double>(col.size()); }
   /// Bytes the arrays hold reserved (a workspace's memory report).
@@ -77,11 +82,12 @@ struct DomainOperator {
   double b_norm = 0.0;
 };
 
-/// Assembles the system of a field's roles and Dirichlet values.
-DomainOperator build_operator(const HarmonicField& field);
+/// Assembles the system of a field's roles and Dirichlet values with the walls of `form`.
+DomainOperator build_operator(const HarmonicField& field, NeumannForm form = NeumannForm::kMirror);
 /// The same into op, reusing its arrays' capacity (and index's, a scratch array of one int
 /// per field cell).
-void build_operator(const HarmonicField& field, DomainOperator& op, std::vector<int>& index);
+void build_operator(const HarmonicField& field, NeumannForm form, DomainOperator& op,
+                    std::vector<int>& index);
 
 /// Copies interior phi into x (in unknown order) and back.
 Eigen::VectorXd gather(const DomainOperator& op, const HarmonicField& field);

@@ -292,6 +292,7 @@ SolveSummary solve_dirichlet_impl(HarmonicField& field, const SolverParams& para
   SolveSummary s;
   s.solver = params.type;
   s.stop_rule = params.effective_stop_rule();
+  s.neumann = params.neumann;
 
   // Without a caller's workspace, a fresh one for this solve: the same code path, so a
   // workspace can change the time but never the result.
@@ -299,7 +300,7 @@ SolveSummary solve_dirichlet_impl(HarmonicField& field, const SolverParams& para
   if (!workspace) workspace = &local.emplace();
   detail::WorkspaceData& ws = detail::WorkspaceAccess::data(*workspace);
   detail::DomainOperator& op = ws.op;
-  detail::build_operator(field, op, ws.index);
+  detail::build_operator(field, params.neumann, op, ws.index);
   // Serial below parallel_min_unknowns (see solver_params.hpp). Eigen's dense and sparse LU
   // of multigrid's coarsest level read the same OpenMP setting.
   int threads = params.threads;
@@ -432,6 +433,7 @@ SolveSummary solve_harmonic(const map::DenseGrid& grid, const map::CellIndex& se
   if (stats.sensor_on_frontier || stats.frontier_cells == 0) {
     s.solver = params.type;
     s.stop_rule = params.effective_stop_rule();
+    s.neumann = params.neumann;
     s.domain_cells = stats.domain_cells;
     s.frontier_cells = stats.frontier_cells;
     s.interior_cells = out.count(CellRole::kInterior);
@@ -475,7 +477,7 @@ std::size_t WorkspaceData::reserved_bytes() const {
   add(seen);
   add(stack);
   bytes += mg.reserved_bytes() + x.bytes() + r.bytes() + previous.bytes() + probe.bytes() +
-           w.bytes() + before.bytes();
+           w.bytes() + before.bytes() + cg_p.bytes() + cg_z.bytes();
   for (const Buffer& b : krylov_v) bytes += b.bytes();
   for (const Buffer& b : krylov_z) bytes += b.bytes();
   return bytes;

@@ -28,6 +28,28 @@ SolverType parse_solver_type(const std::string& name) {
                         "' (expected gauss-seidel, sor or multigrid)");
 }
 
+const char* to_string(Krylov krylov) {
+  switch (krylov) {
+    case Krylov::kNone:
+      return "none";
+    case Krylov::kGmres:
+      return "gmres";
+    case Krylov::kBiCGStab:
+      return "bicgstab";
+    case Krylov::kCg:
+      return "cg";
+  }
+  return "?";
+}
+
+Krylov parse_krylov(const std::string& name) {
+  for (Krylov k : {Krylov::kNone, Krylov::kGmres, Krylov::kBiCGStab, Krylov::kCg}) {
+    if (name == to_string(k)) return k;
+  }
+  throw InvalidArgument("solver: unknown Krylov method '" + name +
+                        "' (expected none, gmres, bicgstab or cg)");
+}
+
 const char* to_string(StopRule rule) {
   switch (rule) {
     case StopRule::kAuto:
@@ -54,6 +76,18 @@ const char* to_string(SolveStatus status) {
       return "breakdown";
   }
   return "?";
+}
+
+void SymmetricCycleParams::validate() const {
+  // At least one sweep: without smoothing the cycle P A_c^-1 P^T is singular, and CG stalls.
+  if (smoothing < 1 || smoothing > 20) {
+    throw InvalidArgument("multigrid.cg.smoothing must be in 1..20, got " +
+                          std::to_string(smoothing));
+  }
+  if (!(smoother_omega > 0.0 && smoother_omega < 2.0)) {
+    throw InvalidArgument("multigrid.cg.smoother_omega must be in (0, 2), got " +
+                          std::to_string(smoother_omega));
+  }
 }
 
 void MultigridParams::validate() const {
@@ -88,6 +122,7 @@ void MultigridParams::validate() const {
     throw InvalidArgument("multigrid.gmres_restart must be in 1..500, got " +
                           std::to_string(gmres_restart));
   }
+  cg.validate();
   if (!(switch_to_krylov_above > 0.0 && switch_to_krylov_above <= 1.0)) {
     throw InvalidArgument("multigrid.switch_to_krylov_above must be in (0, 1], got " +
                           std::to_string(switch_to_krylov_above));
@@ -123,6 +158,15 @@ void SolverParams::validate() const {
     throw InvalidArgument(
         "solver.stop_rule max-relative-change (Eq. 10) applies to gauss-seidel and sor only; "
         "multigrid stops on the relative residual");
+  }
+  if (neumann != NeumannForm::kMirror && neumann != NeumannForm::kFace) {
+    throw InvalidArgument("solver.neumann must be mirror or face");
+  }
+  if (multigrid.krylov == Krylov::kCg && neumann != NeumannForm::kFace) {
+    // Refused rather than replaced by GMRES: a caller asking for CG gets CG or an error.
+    throw InvalidArgument(
+        "solver: multigrid.krylov cg needs a symmetric matrix, solver.neumann face; the "
+        "mirror of Eq. (9) is not symmetric (use krylov gmres, or neumann face)");
   }
   multigrid.validate();
 }

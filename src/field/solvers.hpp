@@ -1,4 +1,5 @@
-// Private: the three solvers behind solve_dirichlet, each improving x for A x = b in place.
+// Private: the three solvers behind solve_dirichlet, each improving x for A x = b in place,
+// and the Krylov methods the multigrid solver hands over to.
 #pragma once
 
 #include <Eigen/Core>
@@ -57,6 +58,13 @@ SolverRun run_sor(const DomainOperator& op, const SolverParams& params, double i
                   Vec r, WorkspaceData& ws);
 SolverRun run_multigrid(const DomainOperator& op, const SolverParams& params, double initial_rel,
                         Vec x, Vec r, WorkspaceData& ws);
+
+/// Conjugate gradients from x preconditioned by mg's symmetric cycle (mg built with krylov
+/// kCg on a symmetric operator). r holds b - A x on entry and that of the returned x on exit;
+/// true_rel is its norm over ||b||. Returns the iterations (cycles) used.
+int conjugate_gradient(const DomainOperator& op, const Multigrid& mg, double tol,
+                       int max_iterations, Vec x, Vec r, WorkspaceData& ws, double& entries,
+                       double& true_rel);
 
 /// The relaxation factor chosen for sor when params.sor_omega is 0.
 double auto_sor_omega(const DomainOperator& op, bool two_d);

@@ -22,6 +22,8 @@ struct WorkspaceData {
   // GMRES: the Krylov basis, its preconditioned images and two work vectors.
   std::vector<Buffer> krylov_v, krylov_z;
   Buffer w, before;
+  // CG: the search direction and the preconditioned residual (A p goes in w).
+  Buffer cg_p, cg_z;
   // Scratch of the exploration problem's flood and of the Dirichlet reachability check.
   std::vector<map::CellIndex> queue;
   std::vector<std::uint8_t> seen;

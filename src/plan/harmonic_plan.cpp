@@ -73,10 +73,10 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
       plan.streamline = s;
       break;
     }
-    plan.streamline = streamline.tracer == StreamlineTracer::kFlux
-                          ? trace_flux_streamline(grid, plan.field, sensor_position,
-                                                  field::NeumannForm::kMirror, streamline)
-                          : follow_streamline(grid, plan.field, sensor_position, streamline);
+    plan.streamline =
+        streamline.tracer == StreamlineTracer::kFlux
+            ? trace_flux_streamline(grid, plan.field, sensor_position, solver.neumann, streamline)
+            : follow_streamline(grid, plan.field, sensor_position, streamline);
     plan.total_fallbacks += plan.streamline.fallbacks;
     if (plan.streamline.reached_frontier || attempt == streamline.max_tightenings) break;
     params = tighten(params, streamline.tighten_factor);

@@ -15,12 +15,9 @@
 #include <array>
 
 #include "harmex/field/harmonic_field.hpp"
+#include "harmex/field/neumann_form.hpp"
 
 namespace harmex::field {
-
-enum class NeumannForm { kMirror, kFace };
-
-const char* to_string(NeumannForm form);
 
 /// One weight per face in map::kFaceNeighbours' order (+x, -x, +y, -y, +z, -z); 0 where the
 /// neighbour is outside the domain (and for z in 2D). The diagonal is their sum.

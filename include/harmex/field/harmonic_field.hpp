@@ -1,7 +1,8 @@
 // The harmonic field phi over the known free space (paper section IV): one double per cell of
 // a regular grid, with each cell's role in the boundary value problem. Queries at a world
 // point interpolate between cell centres and treat walls as mirrors (Eq. (4), (5), (9)), so
-// the gradient near a wall is tangential to it.
+// the gradient near a wall is tangential to it; the per-cell stencil and gradient also take
+// the finite-volume face form (see neumann_form.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "harmex/field/neumann_form.hpp"
 #include "harmex/map/dense_grid.hpp"
 
 namespace harmex::field {
@@ -79,16 +81,21 @@ class HarmonicField {
   std::size_t count(CellRole role) const;
 
   /// The stencil's prediction for a domain cell from its neighbours: Eq. (8) (Eq. (7) in 2D)
-  /// with a wall neighbour replaced by the mirror of the opposite one (Eq. (9)): per axis,
-  /// two domain neighbours add phi+ + phi-, one adds twice its value, none drops the axis.
-  /// A converged interior cell equals this. Unknown neighbours (only next to Dirichlet
-  /// cells) count as walls. NaN if the cell has no domain neighbour.
-  double stencil_average(const map::CellIndex& c) const;
+  /// weighted by field::face_weights. Under kMirror a wall neighbour is replaced by the
+  /// mirror of the opposite one (Eq. (9)): per axis, two domain neighbours add phi+ + phi-,
+  /// one adds twice its value, none drops the axis; under kFace it is the mean of the domain
+  /// neighbours (a wall face carries no flux). A converged interior cell equals this.
+  /// Unknown neighbours (only next to Dirichlet cells) count as walls. NaN if the cell has
+  /// no domain neighbour.
+  double stencil_average(const map::CellIndex& c, NeumannForm form = NeumannForm::kMirror) const;
 
-  /// Gradient of phi (per metre) at a domain cell's centre by central differences; a wall
-  /// neighbour mirrors the opposite one (so that component is 0, Eq. (4)); an unknown
-  /// neighbour gives the one-sided difference toward it.
-  Eigen::Vector3d cell_gradient(const map::CellIndex& c) const;
+  /// Gradient of phi (per metre) at a domain cell's centre by central differences with a
+  /// wall neighbour's fictitious value: under kMirror the mirror of the opposite one (so
+  /// that component is 0, Eq. (4), (9)), under kFace the cell's own (zero gradient on the
+  /// wall face, half the one-sided difference at the centre); an unknown neighbour gives the
+  /// one-sided difference toward it.
+  Eigen::Vector3d cell_gradient(const map::CellIndex& c,
+                                NeumannForm form = NeumannForm::kMirror) const;
 
   /// Trilinear interpolation between the centres around p of the domain cells connected to
   /// p's cell inside that 2x2x2 block (walls and cells across a wall corner drop out and the

@@ -4,7 +4,8 @@
 // 6-connected (4 in 2D) to the sensor cell, the flood stopping at frontier cells (beyond a
 // phi = 0 cell the field is identically 0 and no streamline goes there). Frontier cells are
 // Dirichlet phi = 0 (Eq. (3)), the sensor cell Dirichlet phi = 1, occupied cells and the grid
-// edge Neumann (Eq. (4), (5)) through the mirrored stencil (Eq. (8), (9)).
+// edge Neumann (Eq. (4), (5)) through the mirrored stencil (Eq. (8), (9)), or with
+// SolverParams::neumann = kFace through zero flux at the wall face.
 //
 // Warm start: a solve may start from an earlier field on another grid (the map grew): each
 // interior cell takes the earlier value at its centre's world position; cells new to the
@@ -33,7 +34,7 @@ HarmonicField make_exploration_problem(const map::DenseGrid& grid, const map::Ce
                                        ProblemStats* stats = nullptr);
 
 /// Solves the Dirichlet-Neumann problem a field describes: interior cells are unknowns,
-/// frontier and source cells keep their phi, walls mirror (Eq. (9)). Interior phi is
+/// frontier and source cells keep their phi, walls per params.neumann. Interior phi is
 /// overwritten with the solution (started from 0, or from warm_start when given). With a
 /// workspace, its memory is reused (see solver_workspace.hpp); the result is the same.
 SolveSummary solve_dirichlet(HarmonicField& field, const SolverParams& params,

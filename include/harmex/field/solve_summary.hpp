@@ -26,6 +26,7 @@ struct SolveSummary {
   std::string message;
   SolverType solver = SolverType::kMultigrid;
   StopRule stop_rule = StopRule::kRelativeResidual;  ///< the rule in force (kAuto resolved)
+  NeumannForm neumann = NeumannForm::kMirror;        ///< the wall form of the system solved
 
   /// Sweeps (gauss-seidel, sor), V-cycles or BiCGStab iterations (multigrid).
   int iterations = 0;

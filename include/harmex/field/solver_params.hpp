@@ -1,10 +1,13 @@
 // Parameters of the harmonic-field solvers (paper section IV-C). Every solver computes the
-// same discrete field: Eq. (8) (Eq. (7) in 2D) at each free cell, with the mirrored
-// Neumann values of Eq. (9) at walls, phi = 0 at frontier cells (Eq. (3)) and phi = 1 at the
-// sensor cell. They differ only in how fast they get there.
+// same discrete field: Eq. (8) (Eq. (7) in 2D) at each free cell, with the walls of
+// SolverParams::neumann (the mirrored Neumann values of Eq. (9) by default), phi = 0 at
+// frontier cells (Eq. (3)) and phi = 1 at the sensor cell. They differ only in how fast
+// they get there.
 #pragma once
 
 #include <string>
+
+#include "harmex/field/neumann_form.hpp"
 
 namespace harmex::field {
 
@@ -32,7 +35,8 @@ const char* to_string(StopRule rule);
 
 /// Krylov acceleration of the multigrid cycle. The mirrored Neumann stencil is not symmetric
 /// (a wall-side cell weighs its one neighbour twice, Eq. (9)), so conjugate gradients do not
-/// apply; GMRES and BiCGStab, with the V-cycle as right preconditioner, do.
+/// apply there; GMRES and BiCGStab, with the V-cycle as right preconditioner, do. The face
+/// form's matrix is symmetric: CG applies, with a symmetric cycle.
 enum class Krylov {
   /// V-cycles alone, switching to GMRES if a cycle stops contracting (the default): measured
   /// on the test worlds (random worlds, 1-cell combs, the winding corridor, the 51^3 room,
@@ -42,6 +46,43 @@ enum class Krylov {
   kNone,
   kGmres,     ///< restarted GMRES, one V-cycle per iteration
   kBiCGStab,  ///< Eigen's BiCGStab, two V-cycles per iteration (GMRES after a breakdown)
+  /// Conjugate gradients, one symmetric cycle per iteration (SymmetricCycleParams). Needs a
+  /// symmetric matrix, so neumann = kFace: with the mirror of Eq. (9) SolverParams::validate
+  /// refuses it (rather than quietly running GMRES). Not the face form's default: to 1e-6
+  /// and 1e-10 on the room, geb079, three random worlds, the combs and the corridor,
+  /// V-cycles alone took fewer work units on all but the 3D comb to 1e-10 (112 against 117;
+  /// room 47 against 34, geb079 67 against 48 to 1e-6) and about the same time (room 6.9
+  /// against 7.0 ms, geb079 59 against 59 ms to 1e-6, 88 against 92 ms to 1e-10, its setup
+  /// being cheaper): the symmetric cycle contracts less than the tuned V(1,2) one, and CG
+  /// adds a product and six vector operations per cycle.
+  kCg,
+};
+
+/// "none", "gmres", "bicgstab", "cg".
+const char* to_string(Krylov krylov);
+/// Parses the names to_string writes; throws InvalidArgument for anything else.
+Krylov parse_krylov(const std::string& name);
+
+/// The symmetric cycle conjugate gradients precondition with (krylov = kCg): CG needs the
+/// preconditioner symmetric positive definite, so the restriction is the prolongation's
+/// transpose and the sweeps after the coarse correction are the sweeps before, backwards.
+/// Its own defaults, measured with CG to 1e-6 and 1e-10 (the stationary cycle's do not
+/// carry over): piecewise-constant interpolation, whose transpose is the sum restriction the
+/// coarse rows are built for (linear interpolation with its transpose: room 63 work units
+/// against 47, geb079 76 against 67 to 1e-6); two sweeps each side (one: 62 and 78; three:
+/// 59 and 74, and more than two on 7 of the 8 worlds); omega 1 (1.3 took fewer on none of
+/// the 8, more on 3). One sweep each side is weak for a reason: the cycle's spectrum is that
+/// of its cyclic permutation, where the last half-sweep after the correction meets the first
+/// one before it, the same colour, relaxed twice in a row (measured on the room with linear
+/// interpolation, the preconditioned matrix's condition number is 2.1 with one sweep each
+/// side, 1.4 with two).
+struct SymmetricCycleParams {
+  int smoothing = 2;            ///< red-black sweeps before the coarse correction, black-red after
+  double smoother_omega = 1.0;  ///< relaxation factor of those sweeps, in (0, 2)
+  bool linear_interpolation = false;  ///< linear P and R = P^T instead of the constant P
+
+  /// Throws InvalidArgument naming the field.
+  void validate() const;
 };
 
 /// The multigrid cycle (see src/field/multigrid.hpp for the construction).
@@ -71,6 +112,9 @@ struct MultigridParams {
   /// Linear (rather than piecewise-constant) interpolation of the coarse correction.
   bool linear_interpolation = true;
   Krylov krylov = Krylov::kNone;
+  /// With krylov = kCg the cycle is this one (pre_ and post_smoothing, smoother_omega and
+  /// linear_interpolation above are the other cycle's).
+  SymmetricCycleParams cg;
   int gmres_restart = 20;  ///< Krylov vectors kept before GMRES restarts
   /// With krylov = kNone: a V-cycle that reduces the residual by less than this factor hands
   /// the rest of the solve to GMRES (robustness on awkward maps); 1 disables the switch.
@@ -82,6 +126,13 @@ struct MultigridParams {
 
 struct SolverParams {
   SolverType type = SolverType::kMultigrid;
+  /// The wall form every solver (and the flux streamline) uses: kMirror, the paper's
+  /// Eq. (9) (the default; Table I and every speed figure), or kFace, zero flux through the
+  /// wall face (the wall half a cell further out, a symmetric matrix: krylov = kCg applies).
+  /// The face form is another discrete problem, and an easier one: measured to 1e-6, the
+  /// default multigrid took 34 work units against 39 on the room and 48 against 53 on
+  /// geb079, Gauss-Seidel 1509 sweeps against 1705 on the room.
+  NeumannForm neumann = NeumannForm::kMirror;
   StopRule stop_rule = StopRule::kAuto;
   /// Relative residual target ||b - A phi|| / ||b|| (the system in unknown cells only).
   double tolerance = 1e-6;
