@@ -239,6 +239,14 @@ std::vector<Row> cold_rows(const Case& c, int reps, field::HarmonicField& paper_
   rows.push_back(run_hypre("hypre BoomerAMG", c, bench::HypreMethod::kBoomerAmg, reps));
   rows.push_back(
       run_hypre("hypre BoomerAMG + GMRES", c, bench::HypreMethod::kBoomerAmgGmres, reps));
+  // The finite-volume wall (SolverParams::neumann face, another discrete problem): V-cycles,
+  // and CG with the symmetric cycle (the face form's matrix is symmetric).
+  field::SolverParams face = mg;
+  face.neumann = field::NeumannForm::kFace;
+  rows.push_back(run("multigrid cycles, face walls", c.grid, c.sensor, face, reps));
+  field::SolverParams face_cg = face;
+  face_cg.multigrid.krylov = field::Krylov::kCg;
+  rows.push_back(run("multigrid + CG, face walls", c.grid, c.sensor, face_cg, reps));
   return rows;
 }
 

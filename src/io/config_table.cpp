@@ -90,7 +90,12 @@ Names<field::StopRule> names_of(field::StopRule) {
 // field has no to_string for Krylov; these are the names its comments use.
 Names<field::Krylov> names_of(field::Krylov) {
   using enum field::Krylov;
-  return {{kNone, "none"}, {kGmres, "gmres"}, {kBiCGStab, "bicgstab"}};
+  return {{kNone, "none"}, {kGmres, "gmres"}, {kBiCGStab, "bicgstab"}, {kCg, "cg"}};
+}
+
+Names<field::NeumannForm> names_of(field::NeumannForm) {
+  using enum field::NeumannForm;
+  return spelled({kMirror, kFace});
 }
 
 Names<plan::StreamlineTracer> names_of(plan::StreamlineTracer) {
@@ -186,6 +191,7 @@ Setting setting(const char* key, Ref ref) {
 const std::vector<Setting>& settings() {
   static const std::vector<Setting> table = {
       HARMEX_KEY(planners.harmonic.solver.type),
+      HARMEX_KEY(planners.harmonic.solver.neumann),
       HARMEX_KEY(planners.harmonic.solver.stop_rule),
       HARMEX_KEY(planners.harmonic.solver.tolerance),
       HARMEX_KEY(planners.harmonic.solver.max_relative_change),
@@ -201,6 +207,9 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(planners.harmonic.solver.multigrid.coarsest_max_cells),
       HARMEX_KEY(planners.harmonic.solver.multigrid.linear_interpolation),
       HARMEX_KEY(planners.harmonic.solver.multigrid.krylov),
+      HARMEX_KEY(planners.harmonic.solver.multigrid.cg.smoothing),
+      HARMEX_KEY(planners.harmonic.solver.multigrid.cg.smoother_omega),
+      HARMEX_KEY(planners.harmonic.solver.multigrid.cg.linear_interpolation),
       HARMEX_KEY(planners.harmonic.solver.multigrid.gmres_restart),
       HARMEX_KEY(planners.harmonic.solver.multigrid.switch_to_krylov_above),
       HARMEX_KEY(planners.harmonic.streamline.tracer),

@@ -69,17 +69,16 @@ HarmonicPlan plan_harmonic_path(const map::DenseGrid& grid, const Eigen::Vector3
       break;
     }
     const bool flux = streamline.tracer == StreamlineTracer::kFlux;
-    plan.streamline = flux ? trace_flux_streamline(grid, plan.field, sensor_position,
-                                                   field::NeumannForm::kMirror, streamline)
-                           : follow_streamline(grid, plan.field, sensor_position, streamline);
+    plan.streamline =
+        flux ? trace_flux_streamline(grid, plan.field, sensor_position, solver.neumann, streamline)
+             : follow_streamline(grid, plan.field, sensor_position, streamline);
     // Every step not taken through the flux counts: the guards' discrete steps, and the
     // gradient tracer's corner turns.
     plan.total_fallbacks += plan.streamline.fallbacks + plan.streamline.corner_turns;
     // The flux path is good when the solve balances the flux of every cell it passes.
-    const bool resolved =
-        !flux || streamline.path_balance_ratio <= 0.0 ||
-        worst_path_balance(plan.field, plan.streamline, field::NeumannForm::kMirror) <=
-            streamline.path_balance_ratio;
+    const bool resolved = !flux || streamline.path_balance_ratio <= 0.0 ||
+                          worst_path_balance(plan.field, plan.streamline, solver.neumann) <=
+                              streamline.path_balance_ratio;
     if ((plan.streamline.reached_frontier && resolved) || attempt == streamline.max_tightenings) {
       break;
     }
