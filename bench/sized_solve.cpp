@@ -6,8 +6,8 @@
 // target frontier cell is the same, and the solve time of the two. The loop follows the sized
 // planner, so the exploration is the default's.
 //
-//   build/bench/harmex_bench_sized_solve [--max-scans N] [world ...]   (default: every shipped
-//   3D world but geb079, 400 scans each)
+//   build/bench/harmex_bench_sized_solve [--max-scans N] [world ...]   (default: paper_room,
+//   paper_room_51 and maze, 300 scans each, as the README quotes)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -94,7 +94,7 @@ void run_world(const std::string& name, int max_scans) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int max_scans = 400;
+  int max_scans = 300;
   std::vector<std::string> worlds;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--max-scans") == 0 && i + 1 < argc) {
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       worlds.emplace_back(argv[i]);
     }
   }
-  if (worlds.empty()) worlds = {"paper_room", "paper_room_51", "two_floors", "maze", "pillars"};
+  if (worlds.empty()) worlds = {"paper_room", "paper_room_51", "maze"};
   std::printf("Sized solve against a cold 1e-12 solve of every plan (up to %d scans a world)\n\n",
               max_scans);
   std::printf(
