@@ -260,7 +260,8 @@ TEST(Streamline, RealMapCorridorReachesAFrontier) {
   // The corridor runs along y ~ 0; a free cell with free neighbours near (10, 0, 1).
   const auto sensor = testing::free_cell_near(g, Eigen::Vector3d(10.0, 0.0, 1.0));
   ASSERT_TRUE(sensor);
-  const HarmonicPlan plan = plan_harmonic_path(g, g.center(*sensor), field::SolverParams{});
+  const HarmonicPlan plan =
+      plan_harmonic_path(g, g.center(*sensor), field::SolverParams{}, gradient_tracer());
   ASSERT_TRUE(plan.streamline.reached_frontier) << plan.streamline.message;
   EXPECT_TRUE(map::is_frontier(g, plan.streamline.target_cell));
   expect_stays_in_free_space(g, plan.streamline);
