@@ -31,7 +31,7 @@ struct StereoDepthParams {
   /// With image noise (camera.image_noise_grey = sigma), SAD5's texture test rejects windows
   /// whose mean |Sobel dI/dx| is below this times sigma (or sad5.min_texture if larger):
   /// on a blank wall the noise's random matches would otherwise pass the uniqueness test as
-  /// false depth. Measured at sigma 2 (tests/explore/stereo_depth_source_test.cpp): 0 lets
+  /// false depth. Measured at sigma 2 (tests/sources/stereo_depth_source_test.cpp): 0 lets
   /// 3% of a blank wall through, 2 none, while 2 keeps 53% of a textured view (3: 24%).
   double noise_texture_factor = 2.0;
   /// Pixels beside a disparity jump are dropped (the matcher's border errors would put
