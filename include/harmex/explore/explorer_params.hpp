@@ -46,7 +46,9 @@ struct ExplorerParams {
   /// ExplorationResult::plans_skipped): the plan would be thrown away. On reproduces the
   /// loop that planned at every scan (its planning ops and the warm starts it gave).
   bool plan_on_course = false;
-  int snapshot_every = 0;  ///< keep a field snapshot every K scans (0: none)
+  /// Keep a field snapshot at scans 1, K + 1, 2K + 1, ... that plan (0: none); a scan on a
+  /// kept course solves no field, so it has none (see plan_on_course).
+  int snapshot_every = 0;
   void validate() const;
 };
 
