@@ -297,7 +297,6 @@ std::optional<std::pair<Termination, std::string>> Run::limit_reached() const {
 }
 
 bool Run::terminated(const std::optional<plan::PlanResult>& plan) {
-  if (!plan) record_kept_course();
   if (auto t = termination(plan)) {
     if (plan && plan->status == plan::PlanStatus::kUnreachable) {
       r_.unreachable_frontier_cells = r_.frontier_cells_left;
@@ -351,7 +350,9 @@ bool Run::keep_course(const map::DenseGrid& grid) {
     course_.reset();
     return false;
   }
-  return !params_.plan_on_course;
+  if (params_.plan_on_course) return false;
+  record_kept_course();
+  return true;
 }
 
 void Run::take_course(const map::DenseGrid& grid, const plan::PlanResult& plan) {

@@ -537,10 +537,7 @@ TEST(Solve, MultigridWarmStartAfterAMoveBeatsColdAndABadOneFallsBackToZero) {
 TEST(Solve, RealMapSolvesToTheResidualTarget) {
   const std::string path = harmex::testing::shared_data("octomap/geb079.bt");
   HARMEX_REQUIRE_FILE(path);
-  const map::OccupancyMap m = map::OccupancyMap::load(path);
-  map::GridParams gp;
-  gp.coarsen_levels = testing::sanitized() ? 2 : 1;
-  const DenseGrid g = map::extract_grid(m, gp);
+  const DenseGrid g = testing::real_map_grid(path, testing::sanitized() ? 2 : 1);
   const auto sensor = testing::free_cell_near(g, Eigen::Vector3d(10.0, 0.0, 1.0));
   ASSERT_TRUE(sensor);
   HarmonicField f;

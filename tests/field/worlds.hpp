@@ -12,8 +12,12 @@
 #include <random>
 #include <vector>
 
+#include <string>
+
+#include "harmex/field/solver_params.hpp"
 #include "harmex/map/dense_grid.hpp"
 #include "harmex/map/frontier.hpp"
+#include "harmex/map/occupancy_map.hpp"
 
 namespace harmex::testing {
 
@@ -219,6 +223,21 @@ inline std::optional<CellIndex> random_free_cell(const DenseGrid& g, std::uint64
   if (cells.empty()) return std::nullopt;
   std::mt19937_64 rng(seed);
   return cells[std::uniform_int_distribution<std::size_t>(0, cells.size() - 1)(rng)];
+}
+
+/// The solve the tests call converged: a relative residual of 1e-10.
+inline field::SolverParams converged_solver() {
+  field::SolverParams p;
+  p.tolerance = 1e-10;
+  return p;
+}
+
+/// The planning grid of a real OctoMap file, its cells merged coarsen_levels times.
+inline DenseGrid real_map_grid(const std::string& path, int coarsen_levels) {
+  const map::OccupancyMap m = map::OccupancyMap::load(path);
+  map::GridParams gp;
+  gp.coarsen_levels = coarsen_levels;
+  return map::extract_grid(m, gp);
 }
 
 }  // namespace harmex::testing

@@ -26,12 +26,6 @@ using map::CellIndex;
 using map::CellState;
 using map::DenseGrid;
 
-field::SolverParams converged() {
-  field::SolverParams p;
-  p.tolerance = 1e-10;
-  return p;
-}
-
 // A box of free cells whose x = 0 layer is the source (phi 1) and last x layer a frontier
 // (phi 0), with phi linear in x between them: the exact solution of both Neumann forms.
 field::HarmonicField uniform_flow(const DenseGrid& g) {
@@ -106,7 +100,8 @@ TEST(FluxStreamline, FlowAroundAWallPassesThroughItsGap) {
   testing::fill_box(g, {29, 0, 0}, {29, 19, 0}, CellState::kUnknown);
   for (const NeumannForm form : {NeumannForm::kMirror, NeumannForm::kFace}) {
     field::HarmonicField f;
-    ASSERT_TRUE(field::solve_harmonic(g, CellIndex(3, 2, 0), converged(), f).converged());
+    ASSERT_TRUE(
+        field::solve_harmonic(g, CellIndex(3, 2, 0), testing::converged_solver(), f).converged());
     const Streamline s = trace_flux_streamline(g, f, g.center(CellIndex(3, 2, 0)), form);
     expect_a_good_trace(g, f, s, field::to_string(form));
     bool through_gap = false;
@@ -125,7 +120,7 @@ TEST(FluxStreamline, AWallAdjacentStartLeavesTheWall) {
   testing::fill_box(g, {23, 0, 0}, {23, 15, 9}, CellState::kUnknown);
   const CellIndex sensor(3, 8, 0);
   field::HarmonicField f;
-  ASSERT_TRUE(field::solve_harmonic(g, sensor, converged(), f).converged());
+  ASSERT_TRUE(field::solve_harmonic(g, sensor, testing::converged_solver(), f).converged());
   const Streamline centre = trace_flux_streamline(g, f, g.center(sensor), NeumannForm::kMirror);
   expect_a_good_trace(g, f, centre, "centre start");
   double highest = 0.0;
@@ -146,7 +141,7 @@ TEST(FluxStreamline, RandomWorldsFromManyStartsEndInAFrontierWithoutAGuard) {
       const auto sc = testing::random_free_cell(g, 100 * seed + k);
       if (!sc) continue;
       field::HarmonicField f;
-      const field::SolveSummary sum = field::solve_harmonic(g, *sc, converged(), f);
+      const field::SolveSummary sum = field::solve_harmonic(g, *sc, testing::converged_solver(), f);
       if (sum.status == field::SolveStatus::kNoFrontier) continue;
       ASSERT_TRUE(sum.converged()) << seed;
       const Eigen::Vector3d start = g.center(*sc) + Eigen::Vector3d(0.011, -0.017, 0.0);
@@ -165,16 +160,13 @@ TEST(FluxStreamline, RandomWorldsFromManyStartsEndInAFrontierWithoutAGuard) {
 TEST(FluxStreamline, RealMapFromManyStartsEndsInAFrontierWithoutAGuard) {
   const std::string path = harmex::testing::shared_data("octomap/geb079.bt");
   HARMEX_REQUIRE_FILE(path);
-  const map::OccupancyMap m = map::OccupancyMap::load(path);
-  map::GridParams gp;
-  gp.coarsen_levels = testing::sanitized() ? 2 : 1;
-  const DenseGrid g = map::extract_grid(m, gp);
+  const DenseGrid g = testing::real_map_grid(path, testing::sanitized() ? 2 : 1);
   int traced = 0;
   for (std::uint64_t k = 0; k < (testing::sanitized() ? 3u : 12u); ++k) {
     const auto sc = testing::random_free_cell(g, 7 + k);
     ASSERT_TRUE(sc);
     field::HarmonicField f;
-    const field::SolveSummary sum = field::solve_harmonic(g, *sc, converged(), f);
+    const field::SolveSummary sum = field::solve_harmonic(g, *sc, testing::converged_solver(), f);
     if (sum.status == field::SolveStatus::kNoFrontier) continue;
     ASSERT_TRUE(sum.converged());
     const Streamline s = trace_flux_streamline(g, f, g.center(*sc), NeumannForm::kMirror);
@@ -209,7 +201,7 @@ TEST(FluxStreamline, ALocalMinimumOfAnUnconvergedFieldStallsInsideTheDomain) {
 TEST(FluxStreamline, ThePlannerUsesItAndCountsNoFallbackOnAConvergedField) {
   const DenseGrid g = testing::paper_room(23);
   const CellIndex sensor = testing::paper_room_sensor(23);
-  const HarmonicPlan plan = plan_harmonic_path(g, g.center(sensor), converged());
+  const HarmonicPlan plan = plan_harmonic_path(g, g.center(sensor), testing::converged_solver());
   ASSERT_TRUE(plan.streamline.reached_frontier) << plan.streamline.message;
   EXPECT_EQ(plan.total_fallbacks, 0);
   EXPECT_EQ(plan.solves, 1);

@@ -21,12 +21,6 @@ using map::CellIndex;
 using map::CellState;
 using map::DenseGrid;
 
-field::SolverParams converged() {
-  field::SolverParams p;
-  p.tolerance = 1e-10;
-  return p;
-}
-
 // Every point, and every segment sampled finely, lies in free cells of the grid.
 void expect_stays_in_free_space(const DenseGrid& g, const Streamline& s) {
   for (std::size_t k = 0; k < s.points.size(); ++k) {
@@ -60,7 +54,8 @@ TEST(Streamline, ReachesTheFrontierSmoothlyAndLooksIntoTheUnknown) {
   DenseGrid g({40, 30, 1}, Eigen::Vector3d(-2.0, 1.0, 0.0), 0.1, CellState::kFree);
   testing::fill_box(g, {39, 5, 0}, {39, 24, 0}, CellState::kUnknown);
   const Eigen::Vector3d start = g.center(CellIndex(5, 8, 0)) + Eigen::Vector3d(0.013, 0.021, 0);
-  const HarmonicPlan plan = plan_harmonic_path(g, start, converged(), gradient_tracer());
+  const HarmonicPlan plan =
+      plan_harmonic_path(g, start, testing::converged_solver(), gradient_tracer());
   const Streamline& s = plan.streamline;
   ASSERT_TRUE(s.reached_frontier) << s.message;
   EXPECT_EQ(s.status, StreamlineStatus::kReachedFrontier);
@@ -94,7 +89,8 @@ TEST(Streamline, RandomWorldsEndInAFrontierWithoutEnteringOccupiedOrUnknownCells
     field::make_exploration_problem(g, *sc, &st);
     if (st.frontier_cells == 0) continue;
     ++tested;
-    const HarmonicPlan plan = plan_harmonic_path(g, g.center(*sc), converged(), gradient_tracer());
+    const HarmonicPlan plan =
+        plan_harmonic_path(g, g.center(*sc), testing::converged_solver(), gradient_tracer());
     const Streamline& s = plan.streamline;
     ASSERT_TRUE(s.reached_frontier) << "seed " << seed << ": " << s.message;
     EXPECT_TRUE(is_frontier_cell(g, s.target_cell)) << "seed " << seed;
@@ -110,8 +106,8 @@ TEST(Streamline, RandomWorldsEndInAFrontierWithoutEnteringOccupiedOrUnknownCells
 
 TEST(Streamline, FollowsALongWindingCorridorPastItsSideRooms) {
   const testing::Corridor c = testing::winding_corridor();
-  const HarmonicPlan plan =
-      plan_harmonic_path(c.grid, c.grid.center(c.sensor), converged(), gradient_tracer());
+  const HarmonicPlan plan = plan_harmonic_path(c.grid, c.grid.center(c.sensor),
+                                               testing::converged_solver(), gradient_tracer());
   const Streamline& s = plan.streamline;
   ASSERT_TRUE(s.reached_frontier) << s.message;
   EXPECT_EQ(s.fallbacks, 0);
@@ -155,7 +151,8 @@ TEST(Streamline, SlidesAlongAFloorAndIntoAnEdgeWithoutCrossingTheMirrorPlanes) {
   testing::fill_box(g, {39, 1, 1}, {39, 2, 2}, CellState::kUnknown);   // ... with a low gap
   const Eigen::Vector3d start(1.1, 0.22, 0.22);
   ASSERT_FALSE(inside_mirror_planes(g, start));
-  const HarmonicPlan plan = plan_harmonic_path(g, start, converged(), gradient_tracer());
+  const HarmonicPlan plan =
+      plan_harmonic_path(g, start, testing::converged_solver(), gradient_tracer());
   const Streamline& s = plan.streamline;
   ASSERT_TRUE(s.reached_frontier) << s.message;
   EXPECT_EQ(plan.total_fallbacks, 0);
@@ -171,7 +168,8 @@ TEST(Streamline, GuardFallsBackOnAFieldWithALocalMinimum) {
   DenseGrid g({30, 20, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   testing::fill_box(g, {29, 0, 0}, {29, 19, 0}, CellState::kUnknown);
   field::HarmonicField f;
-  ASSERT_TRUE(field::solve_harmonic(g, CellIndex(2, 10, 0), converged(), f).converged());
+  ASSERT_TRUE(
+      field::solve_harmonic(g, CellIndex(2, 10, 0), testing::converged_solver(), f).converged());
   // Spoil the field: a pit a few cells down the path, deeper than its neighbours.
   const CellIndex pit(8, 10, 0);
   f.set_phi(f.linear(pit), 0.5 * f.phi(pit + CellIndex(1, 0, 0)));
@@ -188,7 +186,8 @@ TEST(Streamline, RepeatedStallsHandTheRestOfThePathToDiscreteDescent) {
   DenseGrid g({60, 5, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   testing::fill_box(g, {59, 0, 0}, {59, 4, 0}, CellState::kUnknown);
   field::HarmonicField f;
-  ASSERT_TRUE(field::solve_harmonic(g, CellIndex(2, 2, 0), converged(), f).converged());
+  ASSERT_TRUE(
+      field::solve_harmonic(g, CellIndex(2, 2, 0), testing::converged_solver(), f).converged());
   const double base = f.phi(CellIndex(20, 2, 0));
   for (int x = 20; x < 50; ++x)
     for (int y = 0; y < 5; ++y)
@@ -222,13 +221,14 @@ TEST(Streamline, PlannerTightensAnUnconvergedSolveUntilTheStreamlineArrives) {
 TEST(Streamline, SensorOnAFrontierOrNoFrontier) {
   DenseGrid g({10, 10, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   g.set(CellIndex(9, 5, 0), CellState::kUnknown);
-  const HarmonicPlan at = plan_harmonic_path(g, g.center(CellIndex(8, 5, 0)), converged());
+  const HarmonicPlan at =
+      plan_harmonic_path(g, g.center(CellIndex(8, 5, 0)), testing::converged_solver());
   EXPECT_TRUE(at.streamline.reached_frontier);
   EXPECT_EQ(at.streamline.points.size(), 1u);
   EXPECT_GT(at.streamline.end_view_direction.x(), 0.99);
   DenseGrid closed({10, 10, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   const HarmonicPlan none =
-      plan_harmonic_path(closed, closed.center(CellIndex(5, 5, 0)), converged());
+      plan_harmonic_path(closed, closed.center(CellIndex(5, 5, 0)), testing::converged_solver());
   EXPECT_EQ(none.streamline.status, StreamlineStatus::kNoFrontier);
   EXPECT_EQ(none.summary.status, field::SolveStatus::kNoFrontier);
   EXPECT_FALSE(none.streamline.reached_frontier);
@@ -238,14 +238,16 @@ TEST(Streamline, BadInputsThrow) {
   DenseGrid g({10, 10, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   g.set(CellIndex(9, 5, 0), CellState::kUnknown);
   g.set(CellIndex(3, 3, 0), CellState::kOccupied);
-  EXPECT_THROW(plan_harmonic_path(g, Eigen::Vector3d(5.0, 0.5, 0.05), converged()),
+  EXPECT_THROW(plan_harmonic_path(g, Eigen::Vector3d(5.0, 0.5, 0.05), testing::converged_solver()),
                InvalidArgument);
-  EXPECT_THROW(plan_harmonic_path(g, g.center(CellIndex(3, 3, 0)), converged()), InvalidArgument);
+  EXPECT_THROW(plan_harmonic_path(g, g.center(CellIndex(3, 3, 0)), testing::converged_solver()),
+               InvalidArgument);
   StreamlineParams sp;
   sp.step_cells = 0.75;
   EXPECT_THROW(sp.validate(), InvalidArgument);
   field::HarmonicField f;
-  ASSERT_TRUE(field::solve_harmonic(g, CellIndex(1, 1, 0), converged(), f).converged());
+  ASSERT_TRUE(
+      field::solve_harmonic(g, CellIndex(1, 1, 0), testing::converged_solver(), f).converged());
   DenseGrid other({11, 10, 1}, Eigen::Vector3d::Zero(), 0.1, CellState::kFree);
   EXPECT_THROW(follow_streamline(other, f, other.center(CellIndex(1, 1, 0))), InvalidArgument);
 }
@@ -253,10 +255,7 @@ TEST(Streamline, BadInputsThrow) {
 TEST(Streamline, RealMapCorridorReachesAFrontier) {
   const std::string path = harmex::testing::shared_data("octomap/geb079.bt");
   HARMEX_REQUIRE_FILE(path);
-  const map::OccupancyMap m = map::OccupancyMap::load(path);
-  map::GridParams gp;
-  gp.coarsen_levels = testing::sanitized() ? 2 : 1;
-  const DenseGrid g = map::extract_grid(m, gp);
+  const DenseGrid g = testing::real_map_grid(path, testing::sanitized() ? 2 : 1);
   // The corridor runs along y ~ 0; a free cell with free neighbours near (10, 0, 1).
   const auto sensor = testing::free_cell_near(g, Eigen::Vector3d(10.0, 0.0, 1.0));
   ASSERT_TRUE(sensor);
