@@ -1,16 +1,23 @@
 // `harmex bench`: the paper's comparison (section VII-A, Table I) with one command. Runs
-// every world x planner x seed as its own `harmex explore` process (this binary, found via
-// /proc/self/exe), --jobs at a time, each with --config and the --set values given here,
-// then tabulates the run folders' metrics.json (harmex/io/bench_tables.hpp):
+// every world x planner x start x seed as its own `harmex explore` process (this binary,
+// found via /proc/self/exe), --jobs at a time, each with --config and the --set values
+// given here, then tabulates the run folders' metrics.json (harmex/io/bench_tables.hpp,
+// bench_ratios.hpp):
 //
-//   DIR/runs/<world>-<planner>-<seed>/   each run's folder (and <name>.log, its output)
-//   DIR/runs.csv, DIR/table.md, DIR/table.csv
+//   DIR/runs/<world>-<planner>[-start<k>]-<seed>/   each run's folder (and <name>.log)
+//   DIR/runs.csv, DIR/table.md, DIR/table.csv, DIR/ratios.csv
+//
+// --starts K draws K start poses per world over its reachable free space (the same for
+// every planner, so the runs pair); without it every run starts at the world's own start.
+// --emit-jobs FILE writes the run lines instead of running them (for GNU parallel or a
+// Slurm array); --collect DIR tabulates the run folders under DIR/runs, whoever wrote them.
 //
 // Exit status: 0 if every run ran (a run that stopped short of `complete` is a result too),
 // 2 for bad flags or worlds (checked before anything runs), 1 if a run crashed.
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -18,13 +25,18 @@
 #include <thread>
 #include <vector>
 
+#include "bench_collect.hpp"
 #include "bench_command_line.hpp"
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
+#include "harmex/core/seeded_random.hpp"
 #include "harmex/io/bench_tables.hpp"
 #include "harmex/io/metrics_keys.hpp"
 #include "harmex/io/world_file.hpp"
 #include "harmex/plan/make_planner.hpp"
+#include "harmex/sim/ground_truth.hpp"
+#include "harmex/sim/start_poses.hpp"
+#include "harmex/sim/world.hpp"
 #include "process_pool.hpp"
 #include "progress_line.hpp"
 
@@ -38,18 +50,41 @@ struct BenchOptions {
   std::vector<std::string> worlds;
   std::vector<std::string> planners = {"harmonic", "frontier", "nearest-frontier"};
   int seeds = 5;
+  int starts = 0;          // 0: the world's own start
+  std::uint64_t seed = 0;  // the start draws and the bootstrap
+  double start_clearance_m = 0.4;
   int jobs = 0;  // 0: std::thread::hardware_concurrency()
   std::string out = "runs/bench";
   ExploreSettings explore;
   bool report = false;
   bool no_run = false;
+  std::string emit_jobs;  // write the run lines here instead of running them
+  std::string collect;    // tabulate the run folders of this bench folder
 };
 
 struct WorldEntry {
   std::string name;  // the world's name (its file's stem unless it names itself)
   std::string file;  // absolute path
   bool mode_2d = false;
+  std::vector<sim::StartPose> starts;  // empty: the world's own start
 };
+
+// K start poses over the world's reachable free space, clear of solids; drawn from a
+// stream named for the world, so adding a world to the bench leaves the others' starts.
+std::vector<sim::StartPose> draw_starts(sim::WorldSpec spec, bool mode_2d, const BenchOptions& o) {
+  spec.mode_2d = mode_2d;
+  const sim::World world(spec);
+  const sim::GroundTruth truth(world);
+  sim::StartDrawParams params;
+  params.count = o.starts;
+  params.seed = stream_seed(o.seed, spec.name);
+  params.clearance_m = o.start_clearance_m;
+  try {
+    return sim::draw_start_poses(truth, params);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument("bench: --starts: world '" + spec.name + "': " + e.what());
+  }
+}
 
 // One world x planner x seed: how to run it and, once it has, what the tables get.
 struct BenchJob {
@@ -75,6 +110,7 @@ std::vector<WorldEntry> resolve_worlds(const BenchOptions& o) {
       throw InvalidArgument("bench: two worlds are named '" + e.name + "' (" + arg +
                             "); their run folders would collide");
     }
+    if (o.starts > 0) e.starts = draw_starts(spec, o.explore.mode_2d || spec.mode_2d, o);
     out.push_back(e);
   }
   return out;
@@ -98,19 +134,25 @@ void check_planners(const std::vector<std::string>& planners) {
 }
 
 std::vector<BenchJob> plan_jobs(const std::vector<WorldEntry>& worlds, const BenchOptions& o) {
-  const fs::path runs = fs::path(o.out) / "runs";
+  // Absolute, so that the emitted lines run from any folder.
+  const fs::path runs = fs::absolute(fs::path(o.out) / "runs");
   std::vector<BenchJob> jobs;
   for (const WorldEntry& w : worlds) {
+    const std::size_t starts = std::max<std::size_t>(1, w.starts.size());
     for (const std::string& p : o.planners) {
-      for (int s = 0; s < o.seeds; ++s) {
-        BenchJob j;
-        j.name = w.name + "-" + p + "-" + std::to_string(s);
-        j.explore = {w.file, p, s, (runs / j.name).string()};
-        j.log = (runs / (j.name + ".log")).string();
-        j.run.world = w.name;
-        j.run.planner = p;
-        j.run.seed = s;
-        jobs.push_back(std::move(j));
+      for (std::size_t k = 0; k < starts; ++k) {
+        for (int s = 0; s < o.seeds; ++s) {
+          BenchJob j;
+          j.name = w.name + "-" + p + (w.starts.empty() ? "" : "-start" + std::to_string(k)) + "-" +
+                   std::to_string(s);
+          j.explore = {w.file, p, s, (runs / j.name).string(), std::nullopt};
+          if (!w.starts.empty()) j.explore.start = w.starts[k];
+          j.log = (runs / (j.name + ".log")).string();
+          j.run.world = w.name;
+          j.run.planner = p;
+          j.run.seed = s;
+          jobs.push_back(std::move(j));
+        }
       }
     }
   }
@@ -170,21 +212,57 @@ io::BenchTableSpec table_spec(const std::vector<WorldEntry>& worlds, const Bench
     spec.worlds.push_back({w.name, o.explore.mode_2d || w.mode_2d});
   spec.planners = o.planners;
   spec.seeds = o.seeds;
+  spec.starts = o.starts;
   spec.count_missing = o.no_run;
+  spec.bootstrap_seed = o.seed;
   return spec;
 }
 
-void draw_report(const BenchOptions& o) {
+// One shell line per run, for GNU parallel (`parallel --jobs N < FILE`, also with
+// --sshlogin on a shared file system) or a Slurm array (FILE.sbatch, written beside it).
+// Each line first removes its run folder: a stale metrics.json must never pass for the run.
+void emit_jobs(const std::vector<BenchJob>& jobs, const BenchOptions& o) {
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
+  std::ofstream lines(o.emit_jobs);
+  for (const BenchJob& j : jobs) {
+    lines << "rm -rf " << shell_quote(j.explore.out_dir) << " && "
+          << shell_line(explore_command_line(exe, j.explore, o.explore), j.log) << "\n";
+  }
+  lines.flush();
+  if (!lines) throw IoError(o.emit_jobs + ": cannot write the job list");
+  const std::string sbatch_file = o.emit_jobs + ".sbatch";
+  std::ofstream sbatch(sbatch_file);
+  sbatch << "#!/bin/bash\n"
+         << "#SBATCH --job-name=harmex-bench\n"
+         << "#SBATCH --array=1-" << jobs.size() << "\n"
+         << "#SBATCH --cpus-per-task=1\n"
+         << "# One harmex explore run per array task: line SLURM_ARRAY_TASK_ID of the job list.\n"
+         << "# When all have ended: harmex bench --collect " << shell_quote(o.out) << "\n"
+         << "sed -n \"${SLURM_ARRAY_TASK_ID}p\" " << shell_quote(fs::absolute(o.emit_jobs).string())
+         << " | bash\n";
+  sbatch.flush();
+  if (!sbatch) throw IoError(sbatch_file + ": cannot write the Slurm script");
+  std::cout << "harmex bench: wrote " << jobs.size() << " run lines to " << o.emit_jobs << " and "
+            << sbatch_file << "\n  run them: parallel --will-cite --jobs 2 < " << o.emit_jobs
+            << "   (or: sbatch " << sbatch_file << ")\n  then:     harmex bench --collect " << o.out
+            << "\n";
+}
+
+}  // namespace
+
+void draw_bench_report(const std::string& bench_dir) {
   std::error_code ec;
   const fs::path script = fs::path(scripts_dir()) / "plot_bench.py";
   if (!fs::exists(script, ec)) {
     std::cerr << "harmex bench: " << script.string() << " not found, no figures drawn\n";
     return;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + o.out + "'";
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + bench_dir + "'";
   if (std::system(cmd.c_str()) != 0)
     std::cerr << "harmex bench: the report failed: " << cmd << "\n";
 }
+
+namespace {
 
 int run_bench(const BenchOptions& o) {
   check_planners(o.planners);
@@ -199,11 +277,16 @@ int run_bench(const BenchOptions& o) {
   if (ec) throw IoError(o.out + ": cannot create the bench folder: " + ec.message());
 
   std::vector<BenchJob> jobs = plan_jobs(worlds, o);
+  if (!o.emit_jobs.empty()) {
+    emit_jobs(jobs, o);
+    return 0;
+  }
   if (o.no_run) {
     for (BenchJob& j : jobs) io::read_run_metrics(j.explore.out_dir, j.log, j.run);
   } else {
     std::cout << "harmex bench: " << jobs.size() << " runs (" << plural(worlds.size(), "world")
               << " x " << plural(o.planners.size(), "planner") << " x "
+              << (o.starts > 0 ? plural(static_cast<std::size_t>(o.starts), "start") + " x " : "")
               << plural(static_cast<std::size_t>(o.seeds), "seed") << "), " << parallel
               << " at a time, into " << o.out << "\n"
               << std::flush;
@@ -214,7 +297,8 @@ int run_bench(const BenchOptions& o) {
   for (const BenchJob& j : jobs) runs.push_back(j.run);
   const std::string markdown = io::write_bench_tables(dir, table_spec(worlds, o), runs);
   std::cout << markdown << "\nwrote " << (dir / "runs.csv").string() << ", "
-            << (dir / "table.md").string() << ", " << (dir / "table.csv").string() << "\n";
+            << (dir / "table.md").string() << ", " << (dir / "table.csv").string() << ", "
+            << (dir / "ratios.csv").string() << "\n";
 
   std::size_t failed = 0;
   for (const BenchJob& j : jobs) {
@@ -223,7 +307,7 @@ int run_bench(const BenchOptions& o) {
     std::cerr << "harmex bench: " << j.name << " " << io::to_string(j.run.status) << ": "
               << j.run.why << "\n";
   }
-  if (o.report) draw_report(o);
+  if (o.report) draw_bench_report(o.out);
   if (failed > 0) {
     std::cerr << "harmex bench: " << failed << " of " << jobs.size() << " runs "
               << (o.no_run ? "missing or crashed" : "crashed") << "\n";
@@ -243,9 +327,23 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   sub->add_option("--planners", opts->planners, "Comma-separated planners")
       ->delimiter(',')
       ->capture_default_str();
-  sub->add_option("--seeds", opts->seeds, "Seeds 0..N-1 per world and planner")
+  sub->add_option("--seeds", opts->seeds, "Seeds 0..N-1 per world, planner and start")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  sub->add_option("--starts", opts->starts,
+                  "Draw K start poses per world over its reachable free space, the same for "
+                  "every planner (0: the world's own start)")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  sub->add_option("--seed", opts->seed, "Seed of the start draws and the bootstrap intervals")
+      ->capture_default_str();
+  sub->add_option("--start-clearance", opts->start_clearance_m,
+                  "A drawn start is at least this far from every solid (m)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  sub->add_option("--emit-jobs", opts->emit_jobs,
+                  "Write one explore command line per run to FILE (and FILE.sbatch, a Slurm "
+                  "array) instead of running them; then --collect OUT");
   sub->add_option("--jobs", opts->jobs, "Runs at a time (default: the number of hardware threads)")
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--out", opts->out, "Bench folder")->capture_default_str();
@@ -263,7 +361,15 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--report", opts->report, "Draw the comparison figures (scripts/plot_bench.py)");
   sub->add_flag("--no-run", opts->no_run,
                 "Run nothing: tabulate the run folders already under OUT/runs");
-  sub->callback([opts, &exit_code] { exit_code = run_bench(*opts); });
+  sub->add_option("--collect", opts->collect,
+                  "Run nothing: tabulate every run folder under DIR/runs, whoever wrote them "
+                  "(the worlds, planners, starts and seeds are read from the folders)");
+  sub->callback([sub, opts, &exit_code] {
+    // Starts pair the runs; one seed per start is the useful default then.
+    if (opts->starts > 0 && sub->count("--seeds") == 0) opts->seeds = 1;
+    exit_code = opts->collect.empty() ? run_bench(*opts)
+                                      : collect_bench(opts->collect, opts->seed, opts->report);
+  });
 }
 
 }  // namespace harmex::cli

@@ -187,12 +187,18 @@ io::RunInfo run_info(const ExploreOptions& o, const sim::WorldSpec& spec,
   info.pose = o.pose;
   info.resolution_m = spec.resolution_m;
   info.bounds = spec.bounds;
+  info.start_position = spec.start.position;
+  info.start_yaw_deg = spec.start.yaw_deg;
+  info.start_pitch_deg = spec.start.pitch_deg;
   return info;
 }
 
-/// The world's start pose, or the one --start, --yaw and --pitch give: inside the bounds
-/// and not inside a solid, or an InvalidArgument (exit 2) that says which.
-void override_start(const ExploreOptions& o, const sim::World& world, sim::WorldSpec& spec) {
+/// The world's start pose, or the one --start, --yaw and --pitch give: inside the bounds,
+/// not inside a solid and in the free space reachable from the world's own start (`truth`
+/// is flood-filled from it), or an InvalidArgument (exit 2) that says which. A start in a
+/// closed pocket would explore the pocket and be scored against the world.
+void override_start(const ExploreOptions& o, const sim::World& world, const sim::GroundTruth& truth,
+                    sim::WorldSpec& spec) {
   if (o.yaw_deg) spec.start.yaw_deg = *o.yaw_deg;
   if (o.pitch_deg) spec.start.pitch_deg = *o.pitch_deg;
   if (o.start.empty()) return;
@@ -203,6 +209,9 @@ void override_start(const ExploreOptions& o, const sim::World& world, sim::World
     throw InvalidArgument(at.str() + " is outside the world's bounds");
   }
   if (world.is_inside_solid(p)) throw InvalidArgument(at.str() + " is inside a solid");
+  if ((truth.flags(truth.index_of(p)) & sim::GroundTruth::kReachable) == 0) {
+    throw InvalidArgument(at.str() + " is in free space not connected to the world's start");
+  }
   spec.start.position = p;
 }
 
@@ -214,8 +223,9 @@ int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
   spec.mode_2d = config.explorer.mode_2d;
   spec.camera = config.camera;
   const sim::World world = sim::World::build(spec);
-  override_start(o, world, spec);
+  // The ground truth is the world's as its file gives it: flood-filled from its own start.
   const sim::GroundTruth truth(world);
+  override_start(o, world, truth, spec);
   sim::DepthCamera camera(world, spec.camera, o.seed);
   sim::StereoCamera stereo_camera(world, spec.camera, o.seed);
   sources::VoStereoSource* vo_source = nullptr;

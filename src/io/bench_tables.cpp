@@ -13,6 +13,7 @@
 
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
+#include "harmex/io/bench_ratios.hpp"
 #include "harmex/io/metrics_keys.hpp"
 
 namespace harmex::io {
@@ -61,23 +62,6 @@ std::string termination_of(const Json& metrics) {
   return metrics.is_object() ? metrics.value(key, std::string()) : std::string();
 }
 
-bool ended_complete(const BenchRun& run) {
-  return run.status == RunStatus::kOk &&
-         termination_of(run.metrics) == explore::to_string(explore::Termination::kComplete);
-}
-
-std::optional<double> number_at(const Json& m, const MetricsKey& key) {
-  const Json* v = &m;
-  for (std::string_view part : {key.parent, key.name}) {
-    if (part.empty()) continue;
-    const std::string name(part);
-    if (!v->is_object() || !v->contains(name)) return std::nullopt;
-    v = &(*v)[name];
-  }
-  if (!v->is_number()) return std::nullopt;
-  return v->get<double>();
-}
-
 // The row's values over the runs; Explored counts every run launched, a crashed one as not
 // complete.
 std::vector<double> values(const TableOneRow& row, const std::vector<const BenchRun*>& runs) {
@@ -87,7 +71,7 @@ std::vector<double> values(const TableOneRow& row, const std::vector<const Bench
       if (r->status != RunStatus::kMissing) out.push_back(ended_complete(*r) ? 1.0 : 0.0);
     } else if (r->status != RunStatus::kOk) {
       continue;
-    } else if (const auto v = number_at(r->metrics, *row.metric)) {
+    } else if (const auto v = metric_number(r->metrics, *row.metric)) {
       out.push_back(*v);
     }
   }
@@ -149,8 +133,9 @@ bool shows_paper(const BenchWorld& w) { return w.name == kPaperWorld && !w.mode_
 void markdown_world(std::ostream& md, const BenchTableSpec& spec, const BenchWorld& world,
                     const std::vector<BenchRun>& runs) {
   const bool paper = shows_paper(world);
-  md << "\n## " << world.name << " (" << (world.mode_2d ? "2d" : "3d") << ", " << spec.seeds
-     << (spec.seeds == 1 ? " seed" : " seeds") << ")\n\n|  |";
+  md << "\n## " << world.name << " (" << (world.mode_2d ? "2d" : "3d") << ", ";
+  if (spec.starts > 0) md << spec.starts << (spec.starts == 1 ? " start x " : " starts x ");
+  md << spec.seeds << (spec.seeds == 1 ? " seed" : " seeds") << ")\n\n|  |";
   for (const auto& p : spec.planners) md << " " << p << " |";
   if (paper) md << " paper: frontier | paper: harmonic |";
   md << "\n|---|";
@@ -308,6 +293,23 @@ void read_run_metrics(const fs::path& run_dir, const std::string& log, BenchRun&
   run.why = run.status == RunStatus::kOk ? "" : describe(*run.exit) + see_log;
 }
 
+bool ended_complete(const BenchRun& run) {
+  return run.status == RunStatus::kOk &&
+         termination_of(run.metrics) == explore::to_string(explore::Termination::kComplete);
+}
+
+std::optional<double> metric_number(const Json& m, const MetricsKey& key) {
+  const Json* v = &m;
+  for (std::string_view part : {key.parent, key.name}) {
+    if (part.empty()) continue;
+    const std::string name(part);
+    if (!v->is_object() || !v->contains(name)) return std::nullopt;
+    v = &(*v)[name];
+  }
+  if (!v->is_number()) return std::nullopt;
+  return v->get<double>();
+}
+
 Stats stats_of(const std::vector<double>& v) {
   Stats s;
   s.n = v.size();
@@ -379,9 +381,11 @@ std::string table_csv(const BenchTableSpec& spec, const std::vector<BenchRun>& r
 std::string write_bench_tables(const fs::path& dir, const BenchTableSpec& spec,
                                const std::vector<BenchRun>& runs) {
   write_file(dir / "runs.csv", runs_csv(runs));
-  std::string markdown = table_markdown(spec, runs);
+  const std::vector<PairedRatio> ratios = paired_ratios(spec, runs, spec.bootstrap_seed);
+  std::string markdown = table_markdown(spec, runs) + ratios_markdown(ratios);
   write_file(dir / "table.md", markdown);
   write_file(dir / "table.csv", table_csv(spec, runs));
+  write_file(dir / "ratios.csv", ratios_csv(ratios));
   return markdown;
 }
 

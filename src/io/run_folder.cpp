@@ -103,6 +103,11 @@ nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResul
   put(k::kResolutionM, info.resolution_m);
   put(k::kBoundsMin, vec3(info.bounds.min()));
   put(k::kBoundsMax, vec3(info.bounds.max()));
+  put(k::kStartX, info.start_position.x());
+  put(k::kStartY, info.start_position.y());
+  put(k::kStartZ, info.start_position.z());
+  put(k::kStartYawDeg, info.start_yaw_deg);
+  put(k::kStartPitchDeg, info.start_pitch_deg);
   put(k::kTermination, explore::to_string(r.termination));
   put(k::kTerminationMessage, r.message);
   put(k::kPathLengthM, r.path_length_m);

@@ -25,7 +25,7 @@ using harmex::testing::harmex;
 using harmex::testing::read_text;
 using harmex::testing::temp_dir;
 
-const ExploreRun kRun{"/w/tiny.yaml", "frontier", 3, "/b/runs/tiny-frontier-3"};
+const ExploreRun kRun{"/w/tiny.yaml", "frontier", 3, "/b/runs/tiny-frontier-3", std::nullopt};
 
 TEST(BenchCommandLine, TheRunsOwnArgumentsOnly) {
   const std::vector<std::string> expected = {
@@ -49,6 +49,37 @@ TEST(BenchCommandLine, ConfigAndEverySetComeLastVerbatimAndInOrder) {
     expected.push_back(a);
   }
   EXPECT_EQ(explore_command_line("/bin/harmex", kRun, s), expected);
+}
+
+TEST(BenchCommandLine, AStartComesRightAfterTheRunsOwnArgumentsAndReadsBackExactly) {
+  ExploreRun run = kRun;
+  sim::StartPose start;
+  start.position = Eigen::Vector3d(1.1, 0.1 + 0.2, -2.5);  // 0.30000000000000004
+  start.yaw_deg = 123.45;
+  run.start = start;
+  std::vector<std::string> expected = explore_command_line("/bin/harmex", kRun, {});
+  for (const char* a :
+       {"--start", "1.1", "0.30000000000000004", "-2.5", "--yaw", "123.45", "--pitch", "0"}) {
+    expected.push_back(a);
+  }
+  EXPECT_EQ(explore_command_line("/bin/harmex", run, {}), expected);
+  EXPECT_EQ(std::stod(exact_number(0.1 + 0.2)), 0.1 + 0.2);
+}
+
+TEST(BenchCommandLine, ShellLinesQuoteWhatTheShellWouldSplitOrExpand) {
+  EXPECT_EQ(shell_quote("/a/b-c_d.yaml"), "/a/b-c_d.yaml");
+  EXPECT_EQ(shell_quote("a b"), "'a b'");
+  EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
+  EXPECT_EQ(shell_quote("$HOME"), "'$HOME'");
+  EXPECT_EQ(shell_quote(""), "''");
+  EXPECT_EQ(shell_line({"/bin/harmex", "--set", "note=a b"}, "/l og"),
+            "/bin/harmex --set 'note=a b' > '/l og' 2>&1");
+  // The shell reads the quoted words back as they were.
+  const fs::path dir = temp_dir("bench_shell_line");
+  const std::string line =
+      shell_line({"/usr/bin/printf", "%s|", "it's", "a b", "$HOME"}, (dir / "out").string());
+  ASSERT_EQ(std::system(line.c_str()), 0);
+  EXPECT_EQ(read_text(dir / "out"), "it's|a b|$HOME|");
 }
 
 TEST(BenchCommandLine, ASetValueMustBeKeyEqualsValue) {
@@ -159,8 +190,69 @@ TEST(CliBench, NoRunTabulatesHandMadeRunFolders) {
   EXPECT_NE(md.find("| Explored (% of runs `complete`) | 100 (1/1) |"), std::string::npos) << md;
   EXPECT_NE(md.find("| Runs (ok / crashed / missing) | 1 / 0 / 1 |"), std::string::npos) << md;
   const std::string runs = read_text(dir / "runs.csv");
-  EXPECT_NE(runs.find("\ntiny_room,harmonic,0,ok,,,,complete,,4.31,9,"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("\ntiny_room,harmonic,0,ok,,,,,,,,,complete,,4.31,9,"), std::string::npos)
+      << runs;
   EXPECT_NE(runs.find("\ntiny_room,harmonic,1,missing,"), std::string::npos) << runs;
+}
+
+// The lines of a CSV file from the header on, each cut to its first `fields` fields.
+std::vector<std::string> csv_head(const fs::path& file, std::size_t fields) {
+  std::vector<std::string> out;
+  std::istringstream in(read_text(file));
+  for (std::string line; std::getline(in, line);) {
+    std::size_t at = 0;
+    for (std::size_t f = 0; f < fields && at != std::string::npos; ++f) at = line.find(',', at + 1);
+    out.push_back(line.substr(0, at));
+  }
+  return out;
+}
+
+// --starts K: the runs start from K drawn poses, the same for both planners, so the table
+// pairs them; the same bench written as job lines, run by GNU parallel and collected, gives
+// the same runs and ratios.
+TEST(CliBench, StartsPairThePlannersAndEmittedJobsCollectToTheSameTables) {
+  const fs::path dir = temp_dir("bench_cli_starts");
+  const std::string bench = "bench --worlds " + kTinyWorld +
+                            " --planners harmonic,nearest-frontier --starts 2 --jobs 2 --seed 5";
+  const CliRun ran = harmex(bench + " --out " + (dir / "ran").string());
+  ASSERT_EQ(ran.exit_code, 0) << ran.output;
+  EXPECT_NE(ran.output.find("4 runs (1 world x 2 planners x 2 starts x 1 seed)"), std::string::npos)
+      << ran.output;
+  const std::string md = read_text(dir / "ran" / "table.md");
+  EXPECT_NE(md.find("## tiny_room (3d, 2 starts x 1 seed)"), std::string::npos) << md;
+  EXPECT_NE(md.find("| tiny_room | harmonic / nearest-frontier | path_length_m | 2 |"),
+            std::string::npos)
+      << md;
+
+  const fs::path jobs = dir / "jobs.txt";
+  const CliRun emitted =
+      harmex(bench + " --out " + (dir / "emitted").string() + " --emit-jobs " + jobs.string());
+  ASSERT_EQ(emitted.exit_code, 0) << emitted.output;
+  EXPECT_NE(read_text(jobs.string() + ".sbatch").find("#SBATCH --array=1-4\n"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "emitted" / "runs.csv"));  // nothing ran
+  ASSERT_EQ(std::system(("parallel --will-cite --jobs 2 < " + jobs.string()).c_str()), 0)
+      << "GNU parallel (scripts/install-deps installs it)";
+  const CliRun collected = harmex("bench --collect " + (dir / "emitted").string() + " --seed 5");
+  ASSERT_EQ(collected.exit_code, 0) << collected.output;
+
+  // world, planner, seed, status; then (past exit code and wall time) the start and the
+  // metrics up to the path length and scans: the same runs.
+  const auto a = csv_head(dir / "ran" / "runs.csv", 16);
+  const auto b = csv_head(dir / "emitted" / "runs.csv", 16);
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a[0], b[0]);  // the header
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].substr(0, a[i].find(",ok,")), b[i].substr(0, b[i].find(",ok,")));
+    EXPECT_EQ(a[i].substr(a[i].find(",3d,")), b[i].substr(b[i].find(",3d,")));
+  }
+  EXPECT_EQ(read_text(dir / "ran" / "ratios.csv"), read_text(dir / "emitted" / "ratios.csv"));
+
+  // A start clearance no cell of the world meets is an error before anything runs.
+  const CliRun bad = harmex(bench + " --start-clearance 5 --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--starts: world 'tiny_room'"), std::string::npos) << bad.output;
+  EXPECT_EQ(count_lines(bad.output), 1) << bad.output;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "test_files.hpp"
 
 namespace {
 
@@ -174,6 +175,28 @@ TEST(Cli, StartOverridesTheWorldsAndABadOneExitsTwo) {
     EXPECT_NE(bad.output.find(why), std::string::npos) << args << ": " << bad.output;
     EXPECT_EQ(count_lines(bad.output), 1) << bad.output;
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A start in free space walled off from the world's own start would explore a pocket and
+// be scored against the whole world: an error, not a run.
+TEST(Cli, StartInAClosedPocketExitsTwo) {
+  const std::filesystem::path dir = harmex::testing::temp_dir("cli_pocket");
+  std::string text = harmex::testing::read_text(kTinyWorld);
+  // Close tiny_room's doorway: the partition's two parts become one wall.
+  const std::string door = "max: [2.2, 1.8, 2.4]";
+  ASSERT_NE(text.find(door), std::string::npos);
+  text.replace(text.find(door), door.size(), "max: [2.2, 3.4, 2.4]");
+  const std::string world = (dir / "closed.yaml").string();
+  std::ofstream(world) << text;
+  const std::string base = "explore --quiet --max-scans 1 --world " + world + " --out " +
+                           (dir / "run").string() + " --start ";
+  const CliRun bad = harmex(base + "3.1 1.1 1.1");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("not connected to the world's start"), std::string::npos) << bad.output;
+  EXPECT_EQ(count_lines(bad.output), 1) << bad.output;
+  // The same world from a start in the start's own room runs.
+  EXPECT_EQ(harmex(base + "1.5 2.1 1.1").exit_code, 0);
   std::filesystem::remove_all(dir);
 }
 

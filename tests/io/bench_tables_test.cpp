@@ -197,7 +197,8 @@ TEST(BenchTables, RunsCsvLeadsWithTheKnownColumnsThenTheRestInFileOrder) {
   runs.push_back(never);
   const std::string csv = runs_csv(runs);
   const std::string header =
-      "world,planner,seed,status,exit_code,bench_wall_s,mode,termination,termination_message,"
+      "world,planner,seed,status,exit_code,bench_wall_s,start_x,start_y,start_z,start_yaw_deg,"
+      "start_pitch_deg,mode,termination,termination_message,"
       "path_length_m,scans,integration_ops,planning_ops,explored_surface_fraction,"
       "explored_volume_fraction,frontier_cells_left,unreachable_frontier_cells,fallbacks,replans,"
       "resolution_m,time_s_sense,time_s_integrate,time_s_grid,time_s_solve,time_s_plan,"
@@ -209,13 +210,13 @@ TEST(BenchTables, RunsCsvLeadsWithTheKnownColumnsThenTheRestInFileOrder) {
   std::getline(rows, second);
   std::getline(rows, third);
   EXPECT_EQ(first,
-            "paper_room,harmonic,0,ok,0,1.500,,complete,,10,5,1000000,2000000,0.5,,,,,,,,,,,,1,"
+            "paper_room,harmonic,0,ok,0,1.500,,,,,,,complete,,10,5,1000000,2000000,0.5,,,,,,,,,,,,1,"
             "\"a, \"\"quoted\"\" note\",0,0.5,0");
   EXPECT_EQ(second,
-            "paper_room,harmonic,1,ok,0,1.500,,max_scans,,12,7,3000000,2000000,0.7,,,,,,,"
+            "paper_room,harmonic,1,ok,0,1.500,,,,,,,max_scans,,12,7,3000000,2000000,0.7,,,,,,,"
             ",,,,,3,,,,");
   // Nothing ran for it: no exit code, no wall time, no metrics.
-  EXPECT_EQ(third, "paper_room,harmonic,2,missing,,,,,,,,,,,,,,,,,,,,,,,,,,");
+  EXPECT_EQ(third, "paper_room,harmonic,2,missing,,,,,,,,,,,,,,,,,,,,,,,,,,,,,,,");
 }
 
 TEST(BenchTables, WritesTheThreeFilesOrSaysWhichItCouldNot) {

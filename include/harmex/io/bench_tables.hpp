@@ -6,17 +6,21 @@
 //   table.md   Table I's rows per world, one column per planner, mean +- std dev [min, max]
 //              over seeds; beside paper_room the paper's own Table I
 //   table.csv  the same numbers, one row per world x planner x metric
+//   ratios.csv the planners' paired ratios (bench_ratios.hpp), also at table.md's end
 //
 // Nothing here starts a process: the bench runs them and hands over how each ended.
 #pragma once
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "harmex/io/metrics_keys.hpp"
 
 namespace harmex::io {
 
@@ -54,6 +58,12 @@ struct BenchRun {
 /// if no process ran and there is none. `log` (the run's output) is named in the reason.
 void read_run_metrics(const std::filesystem::path& run_dir, const std::string& log, BenchRun& run);
 
+/// The number at `key` in a run's metrics (nested keys: time_s.total), if there is one.
+std::optional<double> metric_number(const nlohmann::ordered_json& metrics, const MetricsKey& key);
+
+/// True if the run is ok and its termination is `complete`.
+bool ended_complete(const BenchRun& run);
+
 /// Sample statistics of one metric over seeds; n == 0 leaves the rest NaN.
 struct Stats {
   std::size_t n = 0;
@@ -76,7 +86,9 @@ struct BenchTableSpec {
   std::vector<BenchWorld> worlds;
   std::vector<std::string> planners;
   int seeds = 0;
-  bool count_missing = false;  ///< a "missing" count per planner (tabulating old folders)
+  int starts = 0;                    ///< start poses drawn per world; 0: the world's own start
+  bool count_missing = false;        ///< a "missing" count per planner (tabulating old folders)
+  std::uint64_t bootstrap_seed = 0;  ///< the paired ratios' bootstrap (bench_ratios.hpp)
 };
 
 /// runs.csv's content, one row per run in the order given.
@@ -88,8 +100,8 @@ std::string table_markdown(const BenchTableSpec& spec, const std::vector<BenchRu
 /// table.csv's content: world, planner, metric, n, mean, std, min, max.
 std::string table_csv(const BenchTableSpec& spec, const std::vector<BenchRun>& runs);
 
-/// Writes runs.csv, table.md and table.csv into dir. Throws IoError naming the file it
-/// failed on. Returns table.md's content (the bench prints it).
+/// Writes runs.csv, table.md (with the paired ratios), table.csv and ratios.csv into dir. Throws
+/// IoError naming the file it failed on. Returns table.md's content (the bench prints it).
 std::string write_bench_tables(const std::filesystem::path& dir, const BenchTableSpec& spec,
                                const std::vector<BenchRun>& runs);
 

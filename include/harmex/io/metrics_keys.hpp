@@ -33,6 +33,11 @@ inline constexpr MetricsKey kPose{"pose"};
 inline constexpr MetricsKey kResolutionM{"resolution_m"};
 inline constexpr MetricsKey kBoundsMin{"min", "bounds"};
 inline constexpr MetricsKey kBoundsMax{"max", "bounds"};
+inline constexpr MetricsKey kStartX{"x", "start"};
+inline constexpr MetricsKey kStartY{"y", "start"};
+inline constexpr MetricsKey kStartZ{"z", "start"};
+inline constexpr MetricsKey kStartYawDeg{"yaw_deg", "start"};
+inline constexpr MetricsKey kStartPitchDeg{"pitch_deg", "start"};
 
 // What the explorer measured (ExplorationResult).
 inline constexpr MetricsKey kTermination{"termination"};
@@ -64,7 +69,7 @@ inline constexpr MetricsKey kTimeTotal{"total", "time_s"};
 inline constexpr std::array kAll = {
     // What the run was.
     kWorld, kWorldFile, kPlanner, kSeed, kMode, kSensor, kPose, kResolutionM, kBoundsMin,
-    kBoundsMax,
+    kBoundsMax, kStartX, kStartY, kStartZ, kStartYawDeg, kStartPitchDeg,
     // What the explorer measured.
     kTermination, kTerminationMessage, kPathLengthM, kScans, kReplans, kPlansSkipped, kSolves,
     kIntegrationOps, kPlanningOps, kExploredSurfaceFraction, kExploredVolumeFraction,
@@ -74,8 +79,9 @@ inline constexpr std::array kAll = {
 /// The columns runs.csv leads with, in the order a reader wants them; the run's other keys
 /// follow in the file's order.
 inline constexpr std::array kRunsCsvLeading = {
-    // What ended the run and what it cost.
-    kMode, kTermination, kTerminationMessage, kPathLengthM, kScans, kIntegrationOps, kPlanningOps,
+    // Where it started, what ended the run and what it cost.
+    kStartX, kStartY, kStartZ, kStartYawDeg, kStartPitchDeg, kMode, kTermination,
+    kTerminationMessage, kPathLengthM, kScans, kIntegrationOps, kPlanningOps,
     kExploredSurfaceFraction, kExploredVolumeFraction, kFrontierCellsLeft,
     kUnreachableFrontierCells, kFallbacks, kReplans, kResolutionM,
     // Where the time went.

@@ -22,6 +22,9 @@ struct RunInfo {
   std::uint64_t seed = 0;
   double resolution_m = 0.0;
   Eigen::AlignedBox3d bounds;
+  Eigen::Vector3d start_position = Eigen::Vector3d::Zero();  ///< where the run started (m)
+  double start_yaw_deg = 0.0;
+  double start_pitch_deg = 0.0;
 };
 
 /// metrics.json's content. Everything but time_s is deterministic for a given seed.
