@@ -4,16 +4,20 @@
 usage: plot_bench.py BENCH [--dpi N]
 
   BENCH/coverage_vs_path.png  surface coverage against path length, one curve per planner:
-                              the mean over seeds with the min-max band, each run's trace
-                              interpolated onto a common path-length axis (a finished run
-                              holds its final coverage); a dot where each run ended. One
-                              panel per world.
+                              the median over runs (starts x seeds) with the 10-90 % band,
+                              each run's trace interpolated onto a common path-length axis
+                              (a finished run holds its final coverage); a dot where each
+                              run ended. One panel per world.
+  BENCH/path_length_box.png   path length per planner and world as box plots (median,
+                              quartiles, whiskers to 1.5 IQR) over the runs that ended
+                              `complete`, every run a dot.
   BENCH/paths_<world>.png     the planners' paths through one world side by side, for the
-                              first seed every planner ran, top view over the occupied
-                              cells, path length and scans in each title (the paper's Fig. 4).
+                              first start and seed every planner ran, top view over the
+                              occupied cells, path length and scans in each title (the
+                              paper's Fig. 4).
 
-Reads BENCH/runs.csv (columns world, planner, seed, ...) and BENCH/runs/<world>-<planner>-
-<seed>/ run folders. A missing BENCH or runs.csv is a usage error: one line on stderr, exit
+Reads BENCH/runs.csv (columns world, planner, seed, start_x, ...) and the run folders under
+BENCH/runs, matched by the world, planner, seed and start in their metrics.json. A missing BENCH or runs.csv is a usage error: one line on stderr, exit
 status 2. Runs without trace.csv or path.csv are left out with a warning.
 """
 
@@ -51,7 +55,8 @@ def main(argv):
     worlds = list(dict.fromkeys(r["world"] for r in runs))
     planners = list(dict.fromkeys(r["planner"] for r in runs))
     errors = []
-    jobs = [lambda: plot_coverage(bench, runs, worlds, planners)]
+    jobs = [lambda: plot_coverage(bench, runs, worlds, planners),
+            lambda: plot_path_boxes(bench, runs, worlds, planners)]
     jobs += [lambda w=w: plot_paths(bench, runs, w, planners) for w in worlds]
     for job in jobs:
         try:
@@ -65,42 +70,56 @@ def main(argv):
     return 2 if errors else 0
 
 
-def seed_key(seed):
+START_KEYS = ("x", "y", "z", "yaw_deg")
+
+
+def start_of(values):
+    """A run's start as a hashable key (rounded, so text and JSON numbers agree); None if
+    any coordinate is missing."""
     try:
-        return (0, float(seed), "")
-    except ValueError:
-        return (1, 0.0, seed)
+        return tuple(round(float(v), 6) for v in values)
+    except (TypeError, ValueError):
+        return None
+
+
+def run_folders(bench):
+    """(world, planner, seed, start) -> run folder, from every metrics.json under runs/."""
+    by_id = {}
+    for mp in glob.glob(os.path.join(bench, "runs", "*", "metrics.json")):
+        try:
+            m = hp.load_json(mp)
+        except hp.DataError:
+            continue
+        start = m.get("start") if isinstance(m.get("start"), dict) else {}
+        key = (str(m.get("world")), str(m.get("planner")), str(m.get("seed")),
+               start_of(start.get(k) for k in START_KEYS))
+        by_id[key] = os.path.dirname(mp)
+    return by_id
 
 
 def load_runs(bench, runs_csv):
-    """One dict per runs.csv row: world, planner, seed (str), row (all columns), dir."""
+    """One dict per runs.csv row: world, planner, seed (str), start, row (all columns), dir."""
     header, rows = hp.read_table(runs_csv)
     for col in ("world", "planner", "seed"):
         if col not in header:
             raise hp.DataError(f"{runs_csv}: missing column {col}")
-    by_id = None  # (world, planner, seed) -> folder, from the run folders' metrics.json
+    by_id = run_folders(bench)
     runs = []
     for r in rows:
         row = dict(zip(header, (c.strip() for c in r)))
         w, p, s = row["world"], row["planner"], row["seed"]
-        d = os.path.join(bench, "runs", f"{w}-{p}-{s}")
-        if not os.path.isdir(d):
-            if by_id is None:
-                by_id = {}
-                for mp in glob.glob(os.path.join(bench, "runs", "*", "metrics.json")):
-                    try:
-                        m = hp.load_json(mp)
-                        by_id[(str(m.get("world")), str(m.get("planner")),
-                               str(m.get("seed")))] = os.path.dirname(mp)
-                    except hp.DataError:
-                        pass
-            d = by_id.get((w, p, s))
-            if d is None:
-                hp.warn(PROG, f"no run folder for {w}/{p}/seed {s} under {bench}/runs")
+        start = start_of(row.get("start_" + k) for k in START_KEYS)
+        d = by_id.get((w, p, s, start))
+        if d is None:
+            # A runs.csv from before starts were recorded: the folder by its name.
+            guess = os.path.join(bench, "runs", f"{w}-{p}-{s}")
+            d = guess if os.path.isdir(guess) else None
+        if d is None and row.get("status", "ok") == "ok":
+            hp.warn(PROG, f"no run folder for {w}/{p}/seed {s} under {bench}/runs")
         metrics = {}
         if d is not None and os.path.isfile(os.path.join(d, "metrics.json")):
             metrics = hp.load_json(os.path.join(d, "metrics.json"))
-        runs.append({"world": w, "planner": p, "seed": s, "row": row, "dir": d,
+        runs.append({"world": w, "planner": p, "seed": s, "start": start, "row": row, "dir": d,
                      "metrics": metrics if isinstance(metrics, dict) else {}})
     return runs
 
@@ -158,11 +177,11 @@ def plot_coverage(bench, runs, worlds, planners):
                 ys.append(np.interp(grid, L, cov, left=cov[0], right=cov[-1]))
             ys = np.asarray(ys)
             k = len(ys)
-            ax.plot(grid, ys.mean(axis=0), color=col, lw=2.2,
-                    label=f"{planner} (mean of {k} seed{'s' if k != 1 else ''})")
+            ax.plot(grid, np.median(ys, axis=0), color=col, lw=2.2,
+                    label=f"{planner} (median of {k} run{'s' if k != 1 else ''})")
             if k > 1:
-                ax.fill_between(grid, ys.min(axis=0), ys.max(axis=0), color=col, alpha=0.18,
-                                lw=0)
+                ax.fill_between(grid, np.percentile(ys, 10, axis=0),
+                                np.percentile(ys, 90, axis=0), color=col, alpha=0.18, lw=0)
             ends = np.array([[L[-1], cov[-1]] for L, cov in curves[planner]])
             ax.plot(ends[:, 0], ends[:, 1], "o", color=col, markeredgecolor="k",
                     markeredgewidth=0.6, markersize=5.5, zorder=5)
@@ -176,7 +195,7 @@ def plot_coverage(bench, runs, worlds, planners):
         ax.set_axisbelow(True)
         if curves:
             handles, labels = ax.get_legend_handles_labels()
-            handles.append(Patch(facecolor="0.5", alpha=0.25, label="min-max over seeds"))
+            handles.append(Patch(facecolor="0.5", alpha=0.25, label="10-90 % of runs"))
             handles.append(Line2D([], [], marker="o", color="0.5", markeredgecolor="k",
                                   markeredgewidth=0.6, linestyle="none", label="a run ends"))
             ax.legend(handles=handles, loc="lower right")
@@ -193,6 +212,66 @@ def plot_coverage(bench, runs, worlds, planners):
     return out
 
 
+# ----------------------------------------------------------------------------- box plot
+
+
+def plot_path_boxes(bench, runs, worlds, planners):
+    """Path length per planner, one panel per world, over the runs that ended complete."""
+    n = len(worlds)
+    ncols = min(4, n)
+    nrows = int(math.ceil(n / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.2 * ncols + 0.8, 3.6 * nrows + 0.9),
+                             squeeze=False)
+    fig.subplots_adjust(left=0.09 if ncols > 1 else 0.18, right=0.98, wspace=0.35,
+                        hspace=0.55, top=1 - 0.8 / (3.6 * nrows + 0.9),
+                        bottom=0.9 / (3.6 * nrows + 0.9))
+    drew_any = False
+    for wi, world in enumerate(worlds):
+        ax = axes[wi // ncols][wi % ncols]
+        data, names, colours = [], [], []
+        for planner in planners:
+            v = [value(r, "path_length_m") for r in runs
+                 if r["world"] == world and r["planner"] == planner
+                 and (r["row"].get("termination") or r["metrics"].get("termination")) == "complete"]
+            v = [x for x in v if math.isfinite(x)]
+            if v:
+                data.append(v)
+                names.append(f"{planner}\n(n={len(v)})")
+                colours.append(hp.planner_colour(planner, planners))
+        if data:
+            box = ax.boxplot(data, widths=0.55, patch_artist=True, showfliers=False,
+                             medianprops={"color": "k", "lw": 1.6})
+            for patch, col in zip(box["boxes"], colours):
+                patch.set_facecolor(col)
+                patch.set_alpha(0.35)
+            for i, (v, col) in enumerate(zip(data, colours)):
+                # A fixed spread of the dots across the box (no random jitter: the same
+                # figure every time).
+                offsets = np.linspace(-0.18, 0.18, len(v)) if len(v) > 1 else np.zeros(1)
+                ax.plot(i + 1 + offsets, v, "o", color=col, markeredgecolor="k",
+                        markeredgewidth=0.5, markersize=4.5, zorder=5)
+            ax.set_xticks(range(1, len(names) + 1))
+            ax.set_xticklabels(names, fontsize=8.5)
+            drew_any = True
+        else:
+            ax.text(0.5, 0.5, "no complete runs", transform=ax.transAxes, ha="center",
+                    va="center", color="0.4")
+            ax.set_xticks([])
+        ax.set_title(world)
+        ax.set_ylabel("path length (m)")
+        ax.set_ylim(bottom=0)
+        ax.grid(True, axis="y", color="0.9", lw=0.8)
+        ax.set_axisbelow(True)
+    for wi in range(n, nrows * ncols):
+        axes[wi // ncols][wi % ncols].set_visible(False)
+    if not drew_any:
+        hp.warn(PROG, "no run ended complete: the box plot is empty")
+    fig.suptitle("Path length of the runs that ended complete", fontsize=12.5)
+    out = os.path.join(bench, "path_length_box.png")
+    hp.save(fig, out)
+    return out
+
+
 # ----------------------------------------------------------------------------- paths
 
 
@@ -201,23 +280,25 @@ def plot_paths(bench, runs, world, planners):
     if not wr:
         hp.warn(PROG, f"{world}: no run folders, paths_{world}.png not drawn")
         return None
-    # The first seed every planner ran; else each planner's first.
+    # The first start and seed every planner ran (in runs.csv's order); else each
+    # planner's first run.
     have = {}
     for r in wr:
         have.setdefault(r["planner"], []).append(r)
-    common = set.intersection(*(set(r["seed"] for r in rs) for rs in have.values()))
+    pair = lambda r: (r["start"], r["seed"])  # noqa: E731
+    common = set.intersection(*(set(pair(r) for r in rs) for rs in have.values()))
+    first = next((pair(r) for r in wr if pair(r) in common), None)
     chosen = []
     for p in planners:
         if p not in have:
             continue
-        rs = sorted(have[p], key=lambda r: seed_key(r["seed"]))
-        pick = [r for r in rs if r["seed"] in common] if common else rs
-        pick = sorted(pick, key=lambda r: seed_key(r["seed"]))[0]
-        chosen.append(pick)
-    if common:
-        seed_note = f"seed {sorted(common, key=seed_key)[0]}"
+        pick = [r for r in have[p] if pair(r) == first] if first else have[p]
+        chosen.append(pick[0])
+    if first:
+        starts = len(set(r["start"] for r in wr))
+        seed_note = f"seed {first[1]}" + (" from one of the starts" if starts > 1 else "")
     else:
-        seed_note = "first seed of each planner"
+        seed_note = "first run of each planner"
 
     data = []
     for r in chosen:
@@ -269,7 +350,7 @@ def plot_paths(bench, runs, world, planners):
         scans = value(r, "scans")
         cov = value(r, "explored_surface_fraction")
         term = r["row"].get("termination") or r["metrics"].get("termination") or "?"
-        title = f"{r['planner']}" + (f" (seed {r['seed']})" if not common else "")
+        title = f"{r['planner']}" + (f" (seed {r['seed']})" if not first else "")
         scan_text = hp.plural(None if math.isnan(scans) else scans, "scan")
         title += f"\n{hp.fmt_num(L, ' m')},  {scan_text}"
         if math.isfinite(cov):

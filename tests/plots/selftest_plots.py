@@ -8,7 +8,7 @@ harmex_plotlib.py (CMake passes both). In a temporary folder (or DIR, kept) it r
 `harmex explore` on tests/data/tiny_room.yaml: a 3D run with field snapshots, a 2D run with
 snapshots, and a run of a single scan without any; a copy of the 3D run with its data cut
 away (header-only path.csv and trace.csv, no cloud, snapshots whose phi has no domain); and
-a small `harmex bench` (two worlds x three planners x two seeds). Runs both plot scripts and
+a small `harmex bench` (two worlds x three planners x two drawn starts). Runs both plot scripts and
 checks each PNG: PNG signature, IHDR width and height >= 400 px, read back by matplotlib and
 not one flat colour, plus the colours each figure must contain (the frontier red of
 Fig. 2(c), the start and end markers), taken from harmex_plotlib. Usage errors of the plot
@@ -31,11 +31,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TINY_ROOM = os.path.join(os.path.dirname(HERE), "data", "tiny_room.yaml")
 USAGE = "selftest_plots.py HARMEX SCRIPTS [--keep DIR]"
 
-# The bench: a 3D world from the tests and a shipped 2D one, every planner, two seeds.
+# The bench: a 3D world from the tests and a shipped 2D one, every planner, two starts.
 BENCH_WORLDS = (TINY_ROOM, "office")
 BENCH_WORLD_NAMES = ("tiny_room", "office")
 BENCH_PLANNERS = "harmonic,frontier,nearest-frontier"
-BENCH_SEEDS = 2
+BENCH_SEEDS = 1
+BENCH_STARTS = 2
 
 
 class Checker:
@@ -156,7 +157,8 @@ def cut_data(run_dir):
 def bench(chk, harmex, out, env):
     """A small `harmex bench`; True if every run ran."""
     rc, _, err = run([harmex, "bench", "--worlds", *BENCH_WORLDS, "--planners", BENCH_PLANNERS,
-                      "--seeds", str(BENCH_SEEDS), "--max-scans", "6", "--jobs", "2",
+                      "--starts", str(BENCH_STARTS), "--seeds", str(BENCH_SEEDS),
+                      "--max-scans", "6", "--jobs", "2",
                       "--out", out], env)
     chk.check(rc == 0, f"harmex bench: exit {rc}: {err.strip()}")
     runs_csv = os.path.join(out, "runs.csv")
@@ -165,7 +167,7 @@ def bench(chk, harmex, out, env):
         return False
     with open(runs_csv, newline="") as f:
         rows = list(csv.DictReader(f))
-    want = len(BENCH_WORLDS) * len(BENCH_PLANNERS.split(",")) * BENCH_SEEDS
+    want = len(BENCH_WORLDS) * len(BENCH_PLANNERS.split(",")) * BENCH_STARTS * BENCH_SEEDS
     chk.check(len(rows) == want and all(r["status"] == "ok" for r in rows),
               f"runs.csv: {len(rows)} rows, statuses {sorted({r['status'] for r in rows})}")
     return rc == 0
@@ -248,6 +250,7 @@ def run_checks(chk, harmex, scripts, root, env):
         rc, _, err = run([sys.executable, os.path.join(scripts, "plot_bench.py"), bench_dir], env)
         chk.check(rc == 0, f"plot_bench.py: exit {rc}: {err.strip()}")
         check_png(chk, os.path.join(bench_dir, "coverage_vs_path.png"))
+        check_png(chk, os.path.join(bench_dir, "path_length_box.png"))
         for w in BENCH_WORLD_NAMES:
             check_png(chk, os.path.join(bench_dir, f"paths_{w}.png"),
                       [("start marker", c["start"], 2e-5)])
