@@ -5,7 +5,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 HARMEX := $(BUILD_DIR)/bin/harmex
 
-.PHONY: all deps configure build explore test test-asan bench format clean
+.PHONY: all deps configure build explore test test-asan bench bench-full format clean
 
 all: build
 
@@ -35,6 +35,12 @@ test-asan: deps
 
 bench: build
 	scripts/run-bench $(BUILD_DIR)
+
+# The full evaluation: shipped worlds and the procedural test set from many starts, and
+# Table I under the paper's preset (hours on 2 cores; HARMEX_BENCH_EMIT=DIR writes the job
+# lines for GNU parallel or Slurm instead, see scripts/run-bench-full).
+bench-full: build
+	scripts/run-bench-full $(BUILD_DIR)
 
 format:
 	@find include src apps tests bench -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
