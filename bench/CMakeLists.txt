@@ -5,7 +5,7 @@ foreach(_src ${_benches})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(harmex_bench_${_name} ${_src})
   target_compile_definitions(harmex_bench_${_name} PRIVATE
-    HARMEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    HARMEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     HARMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(harmex_bench_${_name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(harmex_bench_${_name} PRIVATE harmex::harmex benchmark::benchmark

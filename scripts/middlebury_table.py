@@ -10,7 +10,7 @@ one, with the density). Then the same with every matcher's rejection filters off
 
 Usage: scripts/middlebury_table.py [HARMEX_BINARY] [MIDDLEBURY_DIR]
   HARMEX_BINARY   default build/bin/harmex
-  MIDDLEBURY_DIR  default ../shared/data/middlebury (beside the repository)
+  MIDDLEBURY_DIR  default data/middlebury (in the repository)
 
 Settings (see include/harmex/sense/*.hpp): SAD5 9x7 windows, corner offsets (5, 4),
 x-Sobel pre-filter (cap 31), left-right tolerance 1, uniqueness 10%, min_texture 0.1.
@@ -79,8 +79,7 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     harmex = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "build", "bin",
                                                                  "harmex")
-    data = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "..", "..", "shared", "data",
-                                                              "middlebury")
+    data = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "..", "data", "middlebury")
     if not os.path.isfile(harmex):
         sys.exit(f"middlebury_table: no harmex binary at {harmex} (build it, or pass its path)")
     if not os.path.isdir(data):

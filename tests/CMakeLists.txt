@@ -10,7 +10,7 @@ set(HARMEX_SLOW_TESTS_explore "Explorer.*Complete*:Explorer.SameSeedSameResult:E
 set(HARMEX_SLOW_TESTS_plan "*.ExploresSmallWorldsToCompletion:*.CompletesASmallRoomWithTheExplorer")
 set(HARMEX_SLOW_TESTS_apps "CliExplore.*:ExploreSensor.Stereo*:ExploreSensor.Vo*")
 set(HARMEX_SLOW_TESTS_sources "VoStereoSource.TracksAgainAfterAGapOfBlankFrames")
-set(HARMEX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+set(HARMEX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH
     "The shared real data (octomap, middlebury, euroc)")
 file(GLOB _test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_dir ${_test_dirs})

@@ -1,5 +1,5 @@
 # Building 079 of the University of Freiburg: a real OctoMap from laser scans (resolution
-# 0.08 m; see LICENSE-geb079.md), explored at 0.16 m: each map cell holds 2 x 2 x 2 of the
+# 0.08 m; see ../data/octomap/LICENSE-geb079.md), explored at 0.16 m: each map cell holds 2 x 2 x 2 of the
 # scan's voxels and is solid if any of them is. The scan saw the corridor fully and the
 # rooms off it only through their doors, so the bounds keep exploration in the corridor:
 # x from its west wall to its east end, y from wall to wall, z from floor to ceiling. The
@@ -10,7 +10,7 @@ name: geb079
 resolution_m: 0.16
 bounds: {min: [-6.56, -1.44, -0.16], max: [28.16, 1.28, 2.88]}
 solids:
-  - octomap: {file: geb079.bt}
+  - octomap: {file: ../data/octomap/geb079.bt}
   - box: {min: [-6.56, -1.44, -0.16], max: [28.16, 1.28, 0]}  # floor
   - box: {min: [-6.56, -1.44, 2.72], max: [28.16, 1.28, 2.88]}  # ceiling
   - box: {min: [-6.56, -1.44, 0], max: [-6.4, 1.28, 2.72]}  # west end

@@ -82,7 +82,7 @@ TEST_F(WorldCli, BadWorldsExitTwoWithOneLineNamingTheKey) {
         // OctoMap prints while it reads; the error must still be one line.
         Case{"resolution_m: 0.16\nbounds: {min: [-6.72, -1.6, -0.16], max: [28.16, 1.44, 2.88]}\n"
              "solids:\n  - octomap: {file: " +
-                 (fs::path(HARMEX_SOURCE_DIR) / "worlds" / "geb079.bt").string() +
+                 (fs::path(HARMEX_SOURCE_DIR) / "data" / "octomap" / "geb079.bt").string() +
                  "}\nstart: {position: [0.4, -0.08, -0.1]}\n",
              "start.position"}}) {
     const std::string path = write("bad.yaml", c.text);

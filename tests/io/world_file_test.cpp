@@ -37,8 +37,10 @@ TEST(ShippedWorlds, TheIssueListIsThere) {
        {"paper_room", "paper_room_51", "office", "two_floors", "maze", "pillars", "geb079"}) {
     EXPECT_TRUE(fs::is_regular_file(kWorlds / (std::string(name) + ".yaml"))) << name;
   }
-  EXPECT_TRUE(fs::is_regular_file(kWorlds / "geb079.bt"));
-  EXPECT_TRUE(fs::is_regular_file(kWorlds / "LICENSE-geb079.md"));
+  // geb079's map ships with the repository's real data, its licence beside it.
+  const fs::path data = kWorlds.parent_path() / "data" / "octomap";
+  EXPECT_TRUE(fs::is_regular_file(data / "geb079.bt"));
+  EXPECT_TRUE(fs::is_regular_file(data / "LICENSE-geb079.md"));
 }
 
 // What `harmex world check` does, for every worlds/*.yaml: loads, builds the scene and the
@@ -334,7 +336,7 @@ TEST_F(BadWorlds, YamlSyntaxErrorsNameTheLine) {
 
 TEST_F(BadWorlds, StartInsideAnOctomapSolidIsCaughtWhenTheWorldIsBuilt) {
   std::string text = valid();
-  const std::string bt = (kWorlds / "geb079.bt").string();
+  const std::string bt = (kWorlds.parent_path() / "data" / "octomap" / "geb079.bt").string();
   text =
       "name: g\nresolution_m: 0.16\nbounds: {min: [-6.72, -1.6, -0.16], max: [28.16, 1.44, 2.88]}\n"
       "solids:\n  - octomap: {file: " +

@@ -17,10 +17,9 @@ namespace {
 TEST(ScanGraph, MatchesOctomapGraph2tree) {
   const std::string graph = harmex::testing::shared_data("octomap/spherical_scan.graph");
   HARMEX_REQUIRE_FILE(graph);
-  if (std::system("command -v graph2tree >/dev/null 2>&1") != 0) {
-    if (harmex::testing::require_data()) FAIL() << "graph2tree (octomap-tools) is not installed";
-    GTEST_SKIP() << "graph2tree (octomap-tools) is not installed";
-  }
+  // scripts/install-deps installs octomap-tools.
+  ASSERT_EQ(std::system("command -v graph2tree >/dev/null 2>&1"), 0)
+      << "graph2tree (octomap-tools) is not installed";
   const auto dir = std::filesystem::temp_directory_path() / "harmex_graph2tree";
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "ref.bt").string();

@@ -1,5 +1,5 @@
 // Real images with ground truth (Middlebury) and a real calibrated rig (EuRoC MAV), from
-// ../shared/data. Skipped if the data is missing, unless HARMEX_REQUIRE_DATA=1.
+// data/ (they ship with the repository; a missing folder fails the test).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,17 +26,9 @@ std::string data_dir(const std::string& sub) {
   return fs::is_directory(p, ec) ? p.string() : std::string();
 }
 
-bool require_data() {
-  const char* v = std::getenv("HARMEX_REQUIRE_DATA");
-  return v != nullptr && std::string(v) == "1";
-}
-
-#define HARMEX_NEED_DATA(dir)                                                          \
-  do {                                                                                 \
-    if ((dir).empty()) {                                                               \
-      if (require_data()) FAIL() << "shared data missing: " << HARMEX_SHARED_DATA_DIR; \
-      GTEST_SKIP() << "shared data missing: " << HARMEX_SHARED_DATA_DIR;               \
-    }                                                                                  \
+#define HARMEX_NEED_DATA(dir)                                                     \
+  do {                                                                            \
+    if ((dir).empty()) FAIL() << "real data missing: " << HARMEX_SHARED_DATA_DIR; \
   } while (0)
 
 DisparityErrors run_on(const MiddleburyPair& p, MatcherKind kind, const cv::Mat& mask) {
