@@ -58,6 +58,7 @@ struct BenchOptions {
   ExploreSettings explore;
   bool report = false;
   bool no_run = false;
+  bool resume = false;    // run only what OUT/runs lacks
   std::string emit_jobs;  // write the run lines here instead of running them
   std::string collect;    // tabulate the run folders of this bench folder
 };
@@ -180,20 +181,43 @@ void collect(BenchJob& j, const ProcessEnd& end) {
   }
 }
 
-void run_jobs(std::vector<BenchJob>& jobs, const BenchOptions& o, int parallel) {
+// The jobs to run: all of them, or with --resume those whose folder holds no finished run
+// (no readable metrics.json, or one of a run that SIGINT stopped); the others keep theirs.
+std::vector<std::size_t> jobs_to_run(std::vector<BenchJob>& jobs, bool resume) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    BenchJob& j = jobs[i];
+    if (resume) {
+      io::read_run_metrics(j.explore.out_dir, j.log, j.run);
+      const std::string term =
+          j.run.metrics.is_object()
+              ? j.run.metrics.value(std::string(io::metrics_keys::kTermination.name), "")
+              : "";
+      if (j.run.status == io::RunStatus::kOk && term != "interrupted") continue;
+      j.run.metrics = nullptr;
+      j.run.status = io::RunStatus::kMissing;
+    }
+    todo.push_back(i);
+  }
+  return todo;
+}
+
+void run_jobs(std::vector<BenchJob>& jobs, const std::vector<std::size_t>& todo,
+              const BenchOptions& o, int parallel) {
   const std::string exe = fs::read_symlink("/proc/self/exe").string();
   std::vector<ProcessCommand> commands;
-  for (const BenchJob& j : jobs) {
+  for (std::size_t i : todo) {
+    const BenchJob& j = jobs[i];
     std::error_code ec;
     fs::remove_all(j.explore.out_dir, ec);  // a stale metrics.json must never pass for this run's
     commands.push_back({explore_command_line(exe, j.explore, o.explore), j.log});
   }
-  ProgressLine progress(jobs.size());
+  ProgressLine progress(todo.size());
   ProcessPool::Observer observer;
   observer.finished = [&](std::size_t i, const ProcessEnd& end, std::size_t done,
                           std::size_t running) {
-    collect(jobs[i], end);
-    progress.finished(done, running, progress_text(jobs[i]));
+    collect(jobs[todo[i]], end);
+    progress.finished(done, running, progress_text(jobs[todo[i]]));
   };
   observer.tick = [&](std::size_t done, std::size_t running) { progress.tick(done, running); };
   ProcessPool::Params params;
@@ -284,13 +308,15 @@ int run_bench(const BenchOptions& o) {
   if (o.no_run) {
     for (BenchJob& j : jobs) io::read_run_metrics(j.explore.out_dir, j.log, j.run);
   } else {
+    const std::vector<std::size_t> todo = jobs_to_run(jobs, o.resume);
     std::cout << "harmex bench: " << jobs.size() << " runs (" << plural(worlds.size(), "world")
               << " x " << plural(o.planners.size(), "planner") << " x "
               << (o.starts > 0 ? plural(static_cast<std::size_t>(o.starts), "start") + " x " : "")
               << plural(static_cast<std::size_t>(o.seeds), "seed") << "), " << parallel
-              << " at a time, into " << o.out << "\n"
-              << std::flush;
-    run_jobs(jobs, o, parallel);
+              << " at a time, into " << o.out;
+    if (o.resume) std::cout << "; resuming: " << todo.size() << " to run";
+    std::cout << "\n" << std::flush;
+    run_jobs(jobs, todo, o, parallel);
   }
 
   std::vector<io::BenchRun> runs;
@@ -359,6 +385,9 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_flag("--report", opts->report, "Draw the comparison figures (scripts/plot_bench.py)");
+  sub->add_flag("--resume", opts->resume,
+                "Run only the runs whose folder under OUT/runs holds no finished run (an "
+                "interrupted bench goes on where it stopped)");
   sub->add_flag("--no-run", opts->no_run,
                 "Run nothing: tabulate the run folders already under OUT/runs");
   sub->add_option("--collect", opts->collect,

@@ -1,6 +1,8 @@
 // `harmex explore`: the paper's loop on a simulated world, with a run folder and report.
+#include <signal.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -28,6 +30,31 @@
 namespace harmex::cli {
 
 namespace {
+
+// Set by the SIGINT handler, read once per scan by the explorer: a signal handler can only
+// store to a volatile sig_atomic_t, so this one flag lives at file scope.
+volatile std::sig_atomic_t interrupt_requested = 0;
+
+extern "C" void on_sigint(int) { interrupt_requested = 1; }
+
+/// While alive, SIGINT asks the run to stop (it then writes what it has, termination
+/// `interrupted`) instead of killing the process; the previous handler comes back after.
+class SigintScope {
+ public:
+  SigintScope() {
+    interrupt_requested = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &previous_);
+  }
+  ~SigintScope() { sigaction(SIGINT, &previous_, nullptr); }
+  SigintScope(const SigintScope&) = delete;
+  SigintScope& operator=(const SigintScope&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
 
 struct ExploreOptions {
   std::string world = "paper_room";
@@ -216,6 +243,8 @@ void override_start(const ExploreOptions& o, const sim::World& world, const sim:
 }
 
 int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
+  // From the start: a SIGINT while the world loads stops the run at its first scan.
+  const SigintScope sigint;
   check_sensor_options(o);
   const std::string world_file = resolve_world(o.world);
   sim::WorldSpec spec = io::load_world(world_file);
@@ -264,13 +293,20 @@ int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
     const sim::Coverage c = truth.coverage(m);
     return explore::CoverageSample{c.surface_fraction, c.volume_fraction};
   });
+  explorer.set_stop_request([] { return interrupt_requested != 0; });
   const explore::ExplorationResult result =
       explorer.run(spec.start.position, spec.start.yaw_deg, spec.start.pitch_deg, progress);
   if (!o.quiet && tty) std::cout << "\n";
+  // The settings that reproduce this run, then the run folder (metrics.json last).
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw IoError(out + ": cannot create the run folder: " + ec.message());
+  io::save_config(out + "/config.yaml", config);
   io::write_run_folder(out, info, result);
-  io::save_config(out + "/config.yaml", config);  // the settings that reproduce this run
   if (!o.quiet) print_summary(std::cout, info, result, out);
   if (!o.quiet && vo_source != nullptr) print_vo_stats(std::cout, vo_source->stats());
+  // 128 + SIGINT, as a shell reports a process that SIGINT ended; the folder is complete.
+  if (result.termination == explore::Termination::kInterrupted) return 130;
   if (o.report) {
     const std::string script = scripts_dir() + "/plot_run.py";
     if (!std::filesystem::exists(script)) throw IoError(script + ": plot script not found");

@@ -143,6 +143,7 @@ class Run {
   void move_along_course(const map::DenseGrid& grid);
 
   ExplorationResult take_result() { return std::move(r_); }
+  void set_stop_request(const StopRequest* stop) { stop_ = stop; }
 
  private:
   std::optional<std::pair<Termination, std::string>> termination(
@@ -173,6 +174,7 @@ class Run {
   std::optional<Course> course_;
   TraceRow row_;
   double grid_time_s_ = 0.0;  ///< this scan's Boundaries
+  const StopRequest* stop_ = nullptr;
 };
 
 Run::Run(const ExplorerParams& params, DepthSource& sensor, plan::Planner& planner,
@@ -286,6 +288,10 @@ std::optional<std::pair<Termination, std::string>> Run::termination(
 }
 
 std::optional<std::pair<Termination, std::string>> Run::limit_reached() const {
+  if (stop_ != nullptr && *stop_ && (*stop_)()) {
+    return std::pair{Termination::kInterrupted,
+                     "interrupted after " + std::to_string(r_.scans) + " scans"};
+  }
   if (r_.scans >= params_.max_scans) {
     return std::pair{Termination::kMaxScans,
                      "stopped after " + std::to_string(r_.scans) + " scans"};
@@ -436,6 +442,8 @@ const char* to_string(Termination t) {
       return "time_limit";
     case Termination::kUnreachableFrontiers:
       return "unreachable_frontiers";
+    case Termination::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -458,6 +466,7 @@ ExplorationResult Explorer::run(const Eigen::Vector3d& start_position, double st
   }
   Run run(params_, sensor_, planner_, coverage_, progress, start_position, start_yaw_deg,
           start_pitch_deg);
+  run.set_stop_request(&stop_);
   while (true) {
     run.scan_and_integrate();
     const map::DenseGrid grid = run.boundaries();

@@ -13,6 +13,7 @@
 
 #include "harmex/core/error.hpp"
 #include "harmex/explore/explorer.hpp"
+#include "harmex/io/atomic_file.hpp"
 #include "harmex/io/bench_ratios.hpp"
 #include "harmex/io/metrics_keys.hpp"
 
@@ -234,14 +235,6 @@ std::map<std::string, std::string> runs_csv_row(
   return row;
 }
 
-void write_file(const fs::path& path, const std::string& content) {
-  std::ofstream out(path);
-  if (!out) throw IoError(path.string() + ": cannot write");
-  out << content;
-  out.flush();
-  if (!out) throw IoError(path.string() + ": write failed");
-}
-
 }  // namespace
 
 const char* to_string(RunStatus status) {
@@ -380,12 +373,12 @@ std::string table_csv(const BenchTableSpec& spec, const std::vector<BenchRun>& r
 
 std::string write_bench_tables(const fs::path& dir, const BenchTableSpec& spec,
                                const std::vector<BenchRun>& runs) {
-  write_file(dir / "runs.csv", runs_csv(runs));
+  write_file_atomically(dir / "runs.csv", runs_csv(runs));
   const std::vector<PairedRatio> ratios = paired_ratios(spec, runs, spec.bootstrap_seed);
   std::string markdown = table_markdown(spec, runs) + ratios_markdown(ratios);
-  write_file(dir / "table.md", markdown);
-  write_file(dir / "table.csv", table_csv(spec, runs));
-  write_file(dir / "ratios.csv", ratios_csv(ratios));
+  write_file_atomically(dir / "table.md", markdown);
+  write_file_atomically(dir / "table.csv", table_csv(spec, runs));
+  write_file_atomically(dir / "ratios.csv", ratios_csv(ratios));
   return markdown;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config_table.hpp"
+#include "harmex/io/atomic_file.hpp"
 #include "yaml_text.hpp"
 
 namespace harmex::io {
@@ -286,9 +287,7 @@ std::string dump_config(const RunConfig& config, WorldKeys world_keys) {
 }
 
 void save_config(const std::string& path, const RunConfig& config) {
-  std::ofstream out(path);
-  out << dump_config(config);
-  if (!out) throw IoError(path + ": cannot write settings file");
+  write_file_atomically(path, dump_config(config));
 }
 
 }  // namespace harmex::io

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "harmex/core/error.hpp"
+#include "harmex/io/atomic_file.hpp"
 #include "harmex/io/metrics_keys.hpp"
 
 namespace harmex::io {
@@ -18,16 +19,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::ofstream open_out(const fs::path& path) {
-  std::ofstream out(path);
-  if (!out) throw IoError(path.string() + ": cannot open for writing");
+// Numbers with nine significant digits, as every run-folder file has them.
+std::ofstream& precise(std::ofstream& out) {
   out << std::setprecision(9);
   return out;
-}
-
-void check_written(std::ofstream& out, const fs::path& path) {
-  out.flush();
-  if (!out) throw IoError(path.string() + ": write failed");
 }
 
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -41,13 +36,15 @@ void write_snapshot(const fs::path& dir, const explore::Snapshot& s, const std::
         {"cell_m", s.cell_m},       {"nx", s.nx},   {"ny", s.ny},
         {"sensor", vec3(s.sensor)}, {"mode", mode}};
     const fs::path p = dir / (std::string(stem) + ".json");
-    auto out = open_out(p);
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
     out << meta.dump(2) << "\n";
-    check_written(out, p);
+    file.commit();
   }
   {
     const fs::path p = dir / (std::string(stem) + "_phi.csv");
-    auto out = open_out(p);
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
     out << std::setprecision(17);
     for (int y = 0; y < s.ny; ++y) {
       for (int x = 0; x < s.nx; ++x) {
@@ -61,11 +58,12 @@ void write_snapshot(const fs::path& dir, const explore::Snapshot& s, const std::
       }
       out << '\n';
     }
-    check_written(out, p);
+    file.commit();
   }
   {
     const fs::path p = dir / (std::string(stem) + "_state.csv");
-    auto out = open_out(p);
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
     for (int y = 0; y < s.ny; ++y) {
       for (int x = 0; x < s.nx; ++x) {
         if (x) out << ',';
@@ -73,14 +71,15 @@ void write_snapshot(const fs::path& dir, const explore::Snapshot& s, const std::
       }
       out << '\n';
     }
-    check_written(out, p);
+    file.commit();
   }
   {
     const fs::path p = dir / (std::string(stem) + "_streamline.csv");
-    auto out = open_out(p);
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
     out << "x,y,z\n";
     for (const auto& q : s.streamline) out << q.x() << ',' << q.y() << ',' << q.z() << '\n';
-    check_written(out, p);
+    file.commit();
   }
 }
 
@@ -141,15 +140,21 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw IoError(dir_name + ": cannot create the run folder: " + ec.message());
-  {
-    const fs::path p = dir / "metrics.json";
-    auto out = open_out(p);
-    out << metrics_json(info, r).dump(2) << "\n";
-    check_written(out, p);
+  // A writer killed earlier leaves its temporary files (".<stem>.tmp-<pid><ext>").
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() > 1 && n[0] == '.' && n.find(".tmp-") != std::string::npos)
+      fs::remove(e.path(), ec);
   }
+  // metrics.json goes last: a folder that has it has every other file of the same run (a
+  // bench takes its presence for a finished run), so the old one goes first.
+  const fs::path metrics = dir / "metrics.json";
+  fs::remove(metrics, ec);
+  if (ec) throw IoError(metrics.string() + ": cannot remove the old one: " + ec.message());
   {
     const fs::path p = dir / "path.csv";
-    auto out = open_out(p);
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
     out << "x,y,z,yaw_deg,pitch_deg,scan,length_m,est_x,est_y,est_z\n";
     for (const auto& q : r.path) {
       out << q.position.x() << ',' << q.position.y() << ',' << q.position.z() << ',' << q.yaw_deg
@@ -157,11 +162,12 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
           << q.estimated_position.x() << ',' << q.estimated_position.y() << ','
           << q.estimated_position.z() << '\n';
     }
-    check_written(out, p);
+    file.commit();
   }
   {
     const fs::path p = dir / "trace.csv";
-    auto out = open_out(p);
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
     out << "scan,length_m,frontier_cells,surface_fraction,volume_fraction,solve_iterations,"
            "solve_time_s,planning_ops,integration_ops,fallbacks,planned,solves,grid_time_s,"
            "plan_time_s\n";
@@ -172,18 +178,24 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
           << (t.planned ? 1 : 0) << ',' << t.solves << ',' << t.grid_time_s << ',' << t.plan_time_s
           << '\n';
     }
-    check_written(out, p);
+    file.commit();
   }
-  r.map.save((dir / "map.bt").string());
+  {
+    AtomicFile file(dir / "map.bt");
+    file.stream().close();  // OctoMap writes the file by its name
+    r.map.save(file.temp_path().string());
+    file.commit();
+  }
   {
     const fs::path p = dir / "cloud.ply";
     const auto centers = r.map.occupied_centers();
-    auto out = open_out(p);
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
     out << "ply\nformat ascii 1.0\ncomment harmex occupied cell centres\nelement vertex "
         << centers.size() << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
     out << std::setprecision(7);
     for (const auto& c : centers) out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
-    check_written(out, p);
+    file.commit();
   }
   // A reused run folder must not keep an earlier run's field snapshots, nor the field_KKK.png
   // drawn from them: the report would plot them as this run's.
@@ -204,6 +216,9 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
     if (ec) throw IoError(snaps.string() + ": cannot create: " + ec.message());
     for (const auto& s : r.snapshots) write_snapshot(snaps, s, info.mode);
   }
+  AtomicFile file(metrics);
+  precise(file.stream()) << metrics_json(info, r).dump(2) << "\n";
+  file.commit();
 }
 
 }  // namespace harmex::io

@@ -255,5 +255,33 @@ TEST(CliBench, StartsPairThePlannersAndEmittedJobsCollectToTheSameTables) {
   EXPECT_EQ(count_lines(bad.output), 1) << bad.output;
 }
 
+// --resume runs only what the bench folder lacks: a run folder removed, or one whose run
+// SIGINT stopped; the finished runs are kept as they are.
+TEST(CliBench, ResumeRunsOnlyTheMissingAndInterruptedRuns) {
+  const fs::path dir = temp_dir("bench_cli_resume");
+  const std::string bench = "bench --worlds " + kTinyWorld +
+                            " --planners harmonic,nearest-frontier --starts 2 --jobs 2 --out " +
+                            dir.string();
+  ASSERT_EQ(harmex(bench).exit_code, 0);
+  const fs::path runs = dir / "runs";
+  const fs::path kept = runs / "tiny_room-harmonic-start0-0" / "metrics.json";
+  const std::string kept_text = read_text(kept);
+  fs::remove_all(runs / "tiny_room-harmonic-start1-0");
+  // A run stopped by SIGINT wrote its folder with termination `interrupted`.
+  const fs::path stopped = runs / "tiny_room-nearest-frontier-start0-0" / "metrics.json";
+  std::string text = read_text(stopped);
+  const std::string complete = "\"termination\": \"complete\"";
+  ASSERT_NE(text.find(complete), std::string::npos) << text;
+  text.replace(text.find(complete), complete.size(), "\"termination\": \"interrupted\"");
+  std::ofstream(stopped) << text;
+  const CliRun resumed = harmex(bench + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming: 2 to run"), std::string::npos) << resumed.output;
+  EXPECT_EQ(read_text(kept), kept_text);  // not run again
+  EXPECT_NE(read_text(stopped).find(complete), std::string::npos);
+  const std::string md = read_text(dir / "table.md");
+  EXPECT_NE(md.find("| Runs (ok / crashed) | 2 / 0 | 2 / 0 |"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace harmex::cli

@@ -1,12 +1,18 @@
 // The harmex tool as a user meets it: exit codes and one-line errors.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -197,6 +203,49 @@ TEST(Cli, StartInAClosedPocketExitsTwo) {
   EXPECT_EQ(count_lines(bad.output), 1) << bad.output;
   // The same world from a start in the start's own room runs.
   EXPECT_EQ(harmex(base + "1.5 2.1 1.1").exit_code, 0);
+  std::filesystem::remove_all(dir);
+}
+
+// SIGINT stops a run between scans: it writes the run folder with termination
+// `interrupted` (every file readable) and exits 130, as a shell reports SIGINT.
+TEST(Cli, SigintWritesTheRunSoFarAsInterrupted) {
+  const std::filesystem::path dir = harmex::testing::temp_dir("cli_sigint");
+  const std::string exe = std::string(HARMEX_BINARY_DIR) + "/bin/harmex";
+  const std::string out = (dir / "run").string();
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // paper_room_51 takes many seconds: the signal comes long before the end.
+    execl(exe.c_str(), exe.c_str(), "explore", "--world", "paper_room_51", "--quiet", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Signal once the run catches SIGINT (its handler shows in /proc's caught-signal mask),
+  // then give it a moment to be exploring.
+  const auto catches_sigint = [child] {
+    std::ifstream status("/proc/" + std::to_string(child) + "/status");
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("SigCgt:", 0) == 0) {
+        return ((std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1) != 0;
+      }
+    }
+    return false;
+  };
+  for (int i = 0; i < 3000 && !catches_sigint(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping";
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto m = nlohmann::json::parse(harmex::testing::read_text(out + "/metrics.json"));
+  EXPECT_EQ(m.at("termination"), "interrupted");
+  EXPECT_GT(m.at("scans").get<int>(), 0);
+  for (const char* f : {"path.csv", "trace.csv", "map.bt", "cloud.ply", "config.yaml"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(out + "/" + f)) << f;
+  }
   std::filesystem::remove_all(dir);
 }
 

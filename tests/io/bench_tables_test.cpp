@@ -209,9 +209,10 @@ TEST(BenchTables, RunsCsvLeadsWithTheKnownColumnsThenTheRestInFileOrder) {
   std::getline(rows, first);
   std::getline(rows, second);
   std::getline(rows, third);
-  EXPECT_EQ(first,
-            "paper_room,harmonic,0,ok,0,1.500,,,,,,,complete,,10,5,1000000,2000000,0.5,,,,,,,,,,,,1,"
-            "\"a, \"\"quoted\"\" note\",0,0.5,0");
+  EXPECT_EQ(
+      first,
+      "paper_room,harmonic,0,ok,0,1.500,,,,,,,complete,,10,5,1000000,2000000,0.5,,,,,,,,,,,,1,"
+      "\"a, \"\"quoted\"\" note\",0,0.5,0");
   EXPECT_EQ(second,
             "paper_room,harmonic,1,ok,0,1.500,,,,,,,max_scans,,12,7,3000000,2000000,0.7,,,,,,,"
             ",,,,,3,,,,");

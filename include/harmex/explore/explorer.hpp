@@ -27,7 +27,7 @@ struct CoverageSample {
 };
 using CoverageProbe = std::function<CoverageSample(const map::OccupancyMap&)>;
 
-enum class Termination { kComplete, kMaxScans, kTimeLimit, kUnreachableFrontiers };
+enum class Termination { kComplete, kMaxScans, kTimeLimit, kUnreachableFrontiers, kInterrupted };
 const char* to_string(Termination t);
 
 /// One pose along the travelled path (the true pose the camera was moved to).
@@ -117,6 +117,10 @@ struct ExplorationResult {
 /// Called after every scan with the partial result (for a progress line).
 using ProgressCallback = std::function<void(const ExplorationResult&)>;
 
+/// Asked once per scan; true ends the run with Termination::kInterrupted and the result so
+/// far (the CLI's SIGINT handler sets the flag this reads).
+using StopRequest = std::function<bool()>;
+
 class Explorer {
  public:
   Explorer(const ExplorerParams& params, DepthSource& sensor, plan::Planner& planner,
@@ -127,11 +131,15 @@ class Explorer {
   ExplorationResult run(const Eigen::Vector3d& start_position, double start_yaw_deg,
                         double start_pitch_deg, const ProgressCallback& progress = {});
 
+  /// Lets a run be stopped from outside (see StopRequest).
+  void set_stop_request(StopRequest stop) { stop_ = std::move(stop); }
+
  private:
   ExplorerParams params_;
   DepthSource& sensor_;
   plan::Planner& planner_;
   CoverageProbe coverage_;
+  StopRequest stop_;
 };
 
 }  // namespace harmex::explore
