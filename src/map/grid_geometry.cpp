@@ -17,6 +17,13 @@ GridGeometry::GridGeometry(const Eigen::Vector3i& dims, const Eigen::Vector3d& o
     throw InvalidArgument("grid: cell size must be positive, got " + std::to_string(cell_m));
   }
   if (!origin_m.allFinite()) throw InvalidArgument("grid: the origin has a NaN");
+  const double cells = static_cast<double>(dims.x()) * dims.y() * dims.z();
+  if (cells > static_cast<double>(kMaxCells)) {
+    throw InvalidArgument("grid: " + std::to_string(dims.x()) + " x " + std::to_string(dims.y()) +
+                          " x " + std::to_string(dims.z()) + " cells is more than the " +
+                          std::to_string(kMaxCells) +
+                          " a grid may hold; use smaller bounds or a coarser grid (--coarsen)");
+  }
 }
 
 bool GridGeometry::same_geometry(const GridGeometry& other) const {

@@ -184,6 +184,23 @@ TEST(Cli, StartOverridesTheWorldsAndABadOneExitsTwo) {
   std::filesystem::remove_all(dir);
 }
 
+// A world far too large for memory is refused with one line before anything is allocated
+// (here 5000^3 cells of 0.2 m, the ground truth alone would need 125 GB).
+TEST(Cli, AnOversizeWorldExitsTwoBeforeAllocating) {
+  const std::filesystem::path dir = harmex::testing::temp_dir("cli_oversize");
+  const std::string world = (dir / "huge.yaml").string();
+  std::ofstream(world) << "resolution_m: 0.2\nbounds: {min: [0, 0, 0], max: [1000, 1000, 1000]}\n"
+                          "solids: []\nstart: {position: [1.1, 1.1, 1.1]}\n";
+  for (const std::string& cmd :
+       {"world check " + world, "explore --quiet --world " + world + " --out " + dir.string()}) {
+    const CliRun r = harmex(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.output;
+    EXPECT_NE(r.output.find("cells"), std::string::npos) << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << r.output;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // A start in free space walled off from the world's own start would explore a pocket and
 // be scored against the whole world: an error, not a run.
 TEST(Cli, StartInAClosedPocketExitsTwo) {

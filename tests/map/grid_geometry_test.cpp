@@ -68,6 +68,9 @@ TEST(GridGeometry, BadGeometryThrows) {
   EXPECT_THROW(GridGeometry({1, 1, 1}, Vector3d::Zero(), std::nan("")), InvalidArgument);
   EXPECT_THROW(GridGeometry({1, 1, 1}, Vector3d(0, std::nan(""), 0), 1.0), InvalidArgument);
   EXPECT_THROW(DenseGrid({2, -1, 1}, Vector3d::Zero(), 1.0), InvalidArgument);
+  // Too many cells is refused before the cells are allocated (this one would need 8 GB).
+  EXPECT_THROW(DenseGrid({2048, 2048, 2048}, Vector3d::Zero(), 0.1), InvalidArgument);
+  EXPECT_NO_THROW(GridGeometry({512, 512, 512}, Vector3d::Zero(), 0.1));  // exactly the limit
 }
 
 TEST(UnknownNeighbourDirection, PointsAtTheUnknownNeighbours) {

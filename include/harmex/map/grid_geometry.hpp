@@ -29,8 +29,14 @@ class GridGeometry {
  public:
   GridGeometry() = default;
   /// dims cells of edge cell_m whose first cell's min corner is origin_m. Throws
-  /// InvalidArgument for a non-positive dimension or cell size, or a NaN origin.
+  /// InvalidArgument for a non-positive dimension or cell size, a NaN origin, or more than
+  /// kMaxCells cells (before anything is allocated for them).
   GridGeometry(const Eigen::Vector3i& dims, const Eigen::Vector3d& origin_m, double cell_m);
+
+  /// The most cells a grid may have: 2^27 (134 million). A solve over it holds about a dozen
+  /// arrays of doubles per cell, 13 GB at this size; a larger box is a typo or needs
+  /// coarsening, and is refused with a message rather than an out-of-memory kill.
+  static constexpr std::size_t kMaxCells = std::size_t{1} << 27;
 
   const Eigen::Vector3i& dims() const { return dims_; }
   int nx() const { return dims_.x(); }
