@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
+#include "harmex/core/seeded_random.hpp"
 #include "harmex/explore/explorer.hpp"
 #include "harmex/io/config.hpp"
 #include "harmex/io/run_folder.hpp"
@@ -23,6 +24,7 @@
 #include "harmex/sim/ground_truth.hpp"
 #include "harmex/sim/stereo_camera.hpp"
 #include "harmex/sim/world.hpp"
+#include "harmex/sources/faulty_depth_source.hpp"
 #include "harmex/sources/sim_depth_source.hpp"
 #include "harmex/sources/stereo_depth_source.hpp"
 #include "harmex/sources/vo_stereo_source.hpp"
@@ -67,6 +69,10 @@ struct ExploreOptions {
   int max_scans = explore::ExplorerParams{}.max_scans;
   double time_limit_s = 0.0;
   double robot_radius_m = 0.0;
+  double depth_dropout = 0.0;
+  double depth_noise_m = 0.0;
+  double spurious = 0.0;
+  std::vector<double> pose_noise;  ///< --pose-noise M D
   double view_standoff_m = explore::ExplorerParams{}.view_standoff_m;
   bool look_along_path = false;
   bool mode_2d = false;
@@ -162,16 +168,34 @@ io::RunConfig run_config(const ExploreOptions& o, const CLI::App& cmd, const sim
   if (o.mode_2d) e.mode_2d = true;
   if (o.mode_3d) e.mode_2d = false;
   if (given("--matcher")) c.stereo.matcher.kind = sense::parse_matcher_kind(o.matcher);
+  if (given("--depth-dropout")) c.faults.depth_dropout = o.depth_dropout;
+  if (given("--depth-noise")) c.faults.depth_noise_m = o.depth_noise_m;
+  if (given("--spurious")) c.faults.spurious = o.spurious;
+  if (given("--pose-noise")) {
+    c.faults.pose_drift_m_per_m = o.pose_noise[0];
+    c.faults.pose_drift_deg_per_m = o.pose_noise[1];
+  }
   c.validate();
   return c;
 }
 
+/// A FaultyDepthSource that owns the source it wraps.
+class FaultySource : public sources::FaultyDepthSource {
+ public:
+  FaultySource(std::unique_ptr<explore::DepthSource> inner, const sources::SensorFaultParams& p)
+      : FaultyDepthSource(*inner, p), owned_(std::move(inner)) {}
+
+ private:
+  std::unique_ptr<explore::DepthSource> owned_;
+};
+
 /// The sensor: the depth camera, or rendered stereo with true or VO poses. Stereo depth is
 /// integrated at the camera's width x height (downsampled from the stereo images).
-std::unique_ptr<explore::DepthSource> make_source(const ExploreOptions& o, const io::RunConfig& c,
-                                                  sim::DepthCamera& camera,
-                                                  sim::StereoCamera& stereo_camera,
-                                                  sources::VoStereoSource*& vo_source) {
+std::unique_ptr<explore::DepthSource> make_clean_source(const ExploreOptions& o,
+                                                        const io::RunConfig& c,
+                                                        sim::DepthCamera& camera,
+                                                        sim::StereoCamera& stereo_camera,
+                                                        sources::VoStereoSource*& vo_source) {
   if (o.sensor == "depth") return std::make_unique<sources::SimDepthSource>(camera);
   if (o.pose == "true") {
     return std::make_unique<sources::StereoDepthSource>(
@@ -183,6 +207,19 @@ std::unique_ptr<explore::DepthSource> make_source(const ExploreOptions& o, const
                                                       c.camera.height, c.camera.max_range_m, vp);
   vo_source = vo.get();
   return vo;
+}
+
+/// The sensor, with the injected faults of c.faults wrapped around it if any are on. Their
+/// draws take the run's seed plus faults.seed.
+std::unique_ptr<explore::DepthSource> make_source(const ExploreOptions& o, const io::RunConfig& c,
+                                                  sim::DepthCamera& camera,
+                                                  sim::StereoCamera& stereo_camera,
+                                                  sources::VoStereoSource*& vo_source) {
+  auto clean = make_clean_source(o, c, camera, stereo_camera, vo_source);
+  if (!c.faults.any()) return clean;
+  sources::SensorFaultParams f = c.faults;
+  f.seed = stream_seed(o.seed + c.faults.seed, "faults");
+  return std::make_unique<FaultySource>(std::move(clean), f);
 }
 
 void print_vo_stats(std::ostream& os, const sources::VoSourceStats& v) {
@@ -342,6 +379,15 @@ void add_explore_command(CLI::App& app, int& exit_code) {
       ->expected(3);
   sub->add_option("--yaw", opts->yaw_deg, "Start yaw (deg; default: the world's)");
   sub->add_option("--pitch", opts->pitch_deg, "Start pitch (deg; default: the world's)");
+  sub->add_option("--depth-dropout", opts->depth_dropout,
+                  "Fault: probability a pixel returns nothing (faults.depth_dropout)");
+  sub->add_option("--depth-noise", opts->depth_noise_m,
+                  "Fault: std dev of Gaussian range noise, m (faults.depth_noise_m)");
+  sub->add_option("--spurious", opts->spurious,
+                  "Fault: probability a pixel returns a random range (faults.spurious)");
+  sub->add_option("--pose-noise", opts->pose_noise,
+                  "Fault: pose drift M D, m and deg of random walk per metre travelled")
+      ->expected(2);
   sub->add_flag("--look-along-path", opts->look_along_path,
                 "On the way, always look along the path (default: at the target once in sight)");
   auto* flag_2d =

@@ -179,6 +179,7 @@ void RunConfig::validate() const {
   sources::VoStereoParams v = vo;
   v.depth = stereo;
   v.validate();
+  faults.validate();
 }
 
 std::vector<std::string> config_keys() {

@@ -183,7 +183,7 @@ Setting setting(const char* key, Ref ref) {
 
 }  // namespace
 
-// One row per key, by section (planners, explorer, camera, stereo, vo) in the order the
+// One row per key, by section (planners, explorer, camera, stereo, vo, faults) in the order the
 // structs declare their members: a table, not logic, so it stays one list however long.
 // Not keys: explorer.map.resolution_m and explorer.bounds (the world's); the nested
 // matchers' own num_disparities (stereo.matcher.num_disparities overrides them); vo.depth
@@ -331,6 +331,12 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(vo.odometry_translation_noise),
       HARMEX_KEY(vo.odometry_rotation_noise),
       HARMEX_KEY(vo.odometry_seed),
+      HARMEX_KEY(faults.depth_dropout),
+      HARMEX_KEY(faults.depth_noise_m),
+      HARMEX_KEY(faults.spurious),
+      HARMEX_KEY(faults.pose_drift_m_per_m),
+      HARMEX_KEY(faults.pose_drift_deg_per_m),
+      HARMEX_KEY(faults.seed),
   };
   return table;
 }

@@ -24,6 +24,7 @@
 #include "harmex/plan/make_planner.hpp"
 #include "harmex/sim/camera_params.hpp"
 #include "harmex/sim/world_spec.hpp"
+#include "harmex/sources/faulty_depth_source.hpp"
 #include "harmex/sources/stereo_depth_source.hpp"
 #include "harmex/sources/vo_stereo_source.hpp"
 
@@ -48,6 +49,7 @@ struct RunConfig {
   sim::CameraParams camera;           ///< a world file's camera: section sets these too
   sources::StereoDepthParams stereo;  ///< --sensor stereo (and the depth of --pose vo)
   sources::VoStereoParams vo;         ///< --pose vo; vo.depth is not a key: `stereo` is used
+  sources::SensorFaultParams faults;  ///< injected sensor faults (off by default)
 
   /// Throws InvalidArgument naming the field (the world's fields are not checked).
   void validate() const;
