@@ -1,8 +1,10 @@
 // `harmex world`: check a world file (its size, reachable free volume and observable
-// surface, paper section VII-A's ground truth) and render what the camera sees from a pose.
+// surface, paper section VII-A's ground truth), render what the camera sees from a pose,
+// and generate worlds nobody tuned on (sim/world_generator.hpp).
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -10,14 +12,17 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/io/world_file.hpp"
+#include "harmex/io/world_writer.hpp"
 #include "harmex/sim/depth_camera.hpp"
 #include "harmex/sim/ground_truth.hpp"
 #include "harmex/sim/world.hpp"
+#include "harmex/sim/world_generator.hpp"
 
 namespace harmex::cli {
 
@@ -29,6 +34,16 @@ struct WorldOptions {
   std::string out = "depth.png";
   bool mm16 = false;
   std::uint64_t seed = 0;
+};
+
+struct GenerateOptions {
+  std::string kind;
+  std::uint64_t seed = 0;
+  bool seed_given = false;
+  std::vector<double> size;  // X Y Z
+  std::string out;
+  std::string set;
+  std::string out_dir;
 };
 
 std::string num(double v) {
@@ -168,10 +183,104 @@ int run_render(const WorldOptions& o) {
   return 0;
 }
 
+/// Rethrows a library InvalidArgument about `key` ("kind: expected ...") as one about the
+/// flag that set it ("--kind: expected ...").
+[[noreturn]] void rethrow_for_flag(const InvalidArgument& e, const std::string& key,
+                                   const std::string& flag) {
+  const std::string what = e.what();
+  if (what.rfind(key, 0) == 0) throw InvalidArgument(flag + what.substr(key.size()));
+  throw InvalidArgument(flag + ": " + what);
+}
+
+/// Writes one generated world, reads it back as `world check` does and prints one line.
+void write_generated(const sim::WorldGenParams& params, const std::string& path) {
+  const sim::WorldSpec spec = sim::generate_world(params);
+  io::save_world(spec, path);
+  const sim::WorldSpec loaded = io::load_world(path);
+  const sim::World world(loaded);
+  const sim::GroundTruth truth(world);
+  std::cout << "wrote " << path << ": " << sim::to_string(params.kind) << ", seed " << params.seed
+            << ", " << loaded.solids.size() << " boxes, " << truth.reachable_cells()
+            << " reachable cells\n";
+}
+
+/// "rooms, maze, ..." from the library's list.
+std::string kind_list() {
+  std::string list;
+  for (sim::WorldKind k : sim::world_kinds()) {
+    list += (list.empty() ? "" : ", ") + std::string(sim::to_string(k));
+  }
+  return list;
+}
+
+/// --set S --out-dir DIR: every kind with each of the set's seeds, default sizes.
+int run_generate_set(const GenerateOptions& o) {
+  if (!o.kind.empty()) throw InvalidArgument("--kind: not with --set (a set holds every kind)");
+  if (o.seed_given) throw InvalidArgument("--seed: not with --set (the set fixes the seeds)");
+  if (!o.size.empty()) throw InvalidArgument("--size: not with --set (sets use the default sizes)");
+  if (!o.out.empty())
+    throw InvalidArgument("--out: not with --set; name the folder with --out-dir");
+  if (o.out_dir.empty())
+    throw InvalidArgument("--out-dir: expected the folder to write the set to");
+  std::vector<std::uint64_t> seeds;
+  try {
+    seeds = sim::world_set_seeds(o.set);
+  } catch (const InvalidArgument& e) {
+    rethrow_for_flag(e, "set", "--set");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) throw IoError(o.out_dir + ": cannot create the folder (" + ec.message() + ")");
+  for (sim::WorldKind kind : sim::world_kinds()) {
+    for (std::uint64_t seed : seeds) {
+      sim::WorldGenParams params;
+      params.kind = kind;
+      params.seed = seed;
+      const std::string file = std::string(sim::to_string(kind)) + "-" + std::to_string(seed);
+      write_generated(params, (std::filesystem::path(o.out_dir) / (file + ".yaml")).string());
+    }
+  }
+  return 0;
+}
+
+/// --kind K --seed N [--size X Y Z] --out FILE: one world.
+int run_generate_one(const GenerateOptions& o) {
+  if (o.kind.empty()) {
+    throw InvalidArgument("--kind: expected a world kind (" + kind_list() +
+                          "), or --set tuning|test");
+  }
+  if (!o.out_dir.empty())
+    throw InvalidArgument("--out-dir: only with --set; name the file with --out");
+  if (!o.seed_given) throw InvalidArgument("--seed: expected the seed (a whole number >= 0)");
+  if (o.out.empty()) throw InvalidArgument("--out: expected the world file to write (FILE.yaml)");
+  sim::WorldGenParams params;
+  try {
+    params.kind = sim::parse_world_kind(o.kind);
+  } catch (const InvalidArgument& e) {
+    rethrow_for_flag(e, "kind", "--kind");
+  }
+  params.seed = o.seed;
+  if (!o.size.empty()) params.size_m = Eigen::Vector3d(o.size[0], o.size[1], o.size[2]);
+  try {
+    params.validate();
+  } catch (const InvalidArgument& e) {
+    const std::string what = e.what();
+    for (const auto& [key, flag] :
+         {std::pair{"size_m.x", "--size X"}, std::pair{"size_m.y", "--size Y"},
+          std::pair{"size_m.z", "--size Z"}}) {
+      if (what.rfind(key, 0) == 0) rethrow_for_flag(e, key, flag);
+    }
+    rethrow_for_flag(e, "size_m", "--size");
+  }
+  write_generated(params, o.out);
+  return 0;
+}
+
 }  // namespace
 
 void add_world_command(CLI::App& app, int& exit_code) {
-  CLI::App* world = app.add_subcommand("world", "Check a world file or render its camera view");
+  CLI::App* world =
+      app.add_subcommand("world", "Check a world file, render its camera view or generate worlds");
   world->require_subcommand(1);
   auto opts = std::make_shared<WorldOptions>();
 
@@ -191,6 +300,32 @@ void add_world_command(CLI::App& app, int& exit_code) {
   render->add_flag("--mm", opts->mm16, "16-bit PNG in millimetres instead of 8-bit grey");
   render->add_option("--seed", opts->seed, "Seed of the depth noise")->capture_default_str();
   render->callback([opts, &exit_code] { exit_code = run_render(*opts); });
+
+  auto gen = std::make_shared<GenerateOptions>();
+  CLI::App* generate = world->add_subcommand(
+      "generate", "Write procedural worlds: one (--kind, --seed) or a whole set (--set)");
+  generate->add_option("--kind", gen->kind, "One world of this kind: " + kind_list());
+  generate
+      ->add_option("--seed", gen->seed, "The world's seed, a whole number >= 0 (with --kind)")
+      // CLI11 would wrap -3 round to 2^64 - 3: refuse a sign before converting.
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.find_first_not_of("0123456789") == std::string::npos && !v.empty()
+                       ? std::string()
+                       : "expected a whole number >= 0, got '" + v + "'";
+          },
+          "N"))
+      ->each([gen](const std::string&) { gen->seed_given = true; });
+  generate->add_option("--size", gen->size, "The bounds' size X Y Z in m (0: the kind's default)")
+      ->expected(3);
+  generate->add_option("--out", gen->out, "The world file to write (with --kind)");
+  generate->add_option("--set", gen->set,
+                       "tuning (seeds 0-19) or test (seeds 1000-1019): every kind x seed");
+  generate->add_option("--out-dir", gen->out_dir,
+                       "The folder for a set's worlds, <kind>-<seed>.yaml (with --set)");
+  generate->callback([gen, &exit_code] {
+    exit_code = gen->set.empty() ? run_generate_one(*gen) : run_generate_set(*gen);
+  });
 }
 
 }  // namespace harmex::cli

@@ -1,5 +1,5 @@
-// `harmex world check` and `harmex world render` as a user runs them: exit codes, what they
-// print, and the PNG they write.
+// `harmex world check`, `harmex world render` and `harmex world generate` as a user runs
+// them: exit codes, what they print, and the PNG and world files they write.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -12,6 +12,9 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+
+#include "harmex/sim/world_generator.hpp"
+#include "test_files.hpp"
 
 namespace {
 
@@ -130,6 +133,85 @@ TEST_F(WorldCli, RenderRejectsBadPoses) {
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
     EXPECT_EQ(count_lines(r.output), 1) << args << ": " << r.output;
   }
+}
+
+TEST(WorldGenerateCli, WritesAWorldThatChecksCleanAndTheSameTwice) {
+  const fs::path dir = harmex::testing::temp_dir("world_generate_one");
+  const std::string file = (dir / "rooms-7.yaml").string();
+  CliRun r = harmex("world generate --kind rooms --seed 7 --out " + file);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(count_lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("wrote " + file + ": rooms, seed 7, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" reachable cells"), std::string::npos) << r.output;
+  const std::string first = harmex::testing::read_text(file);
+  ASSERT_FALSE(first.empty());
+
+  const CliRun check = harmex("world check " + file);
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_NE(check.output.find("world rooms-7 ("), std::string::npos) << check.output;
+  EXPECT_EQ(check.output.find("note:"), std::string::npos) << "off the grid: " << check.output;
+
+  r = harmex("world generate --kind rooms --seed 7 --out " + file);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(harmex::testing::read_text(file), first);
+
+  // An asked size is the bounds'.
+  const std::string sized = (dir / "maze.yaml").string();
+  r = harmex("world generate --kind maze --seed 3 --size 6 5 2.6 --out " + sized);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(harmex::testing::read_text(sized).find("bounds: {min: [0, 0, 0], max: [6, 5, 2.6]}"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(WorldGenerateCli, WritesEveryKindOfASet) {
+  const fs::path dir = harmex::testing::temp_dir("world_generate_set");
+  const CliRun r = harmex("world generate --set test --out-dir " + (dir / "test").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(count_lines(r.output), 6 * 20) << r.output;
+  int files = 0;
+  for (harmex::sim::WorldKind kind : harmex::sim::world_kinds()) {
+    for (std::uint64_t seed : harmex::sim::world_set_seeds("test")) {
+      const std::string name =
+          std::string(harmex::sim::to_string(kind)) + "-" + std::to_string(seed) + ".yaml";
+      EXPECT_TRUE(fs::is_regular_file(dir / "test" / name)) << name;
+      ++files;
+    }
+  }
+  EXPECT_EQ(files, 120);
+  fs::remove_all(dir);
+}
+
+TEST(WorldGenerateCli, BadInputExitsTwoNamingTheFlag) {
+  const fs::path dir = harmex::testing::temp_dir("world_generate_bad");
+  const std::string out = " --out " + (dir / "w.yaml").string();
+  struct Case {
+    std::string args, expected;
+  };
+  for (const Case& c : {
+           Case{"--kind castle --seed 1" + out, "--kind: expected one of rooms, maze, cave"},
+           Case{"--kind rooms --seed 1 --size -1 8 3" + out, "--size X: expected 0"},
+           Case{"--kind rooms --seed 1 --size 8 8 1" + out, "--size Z: expected 0"},
+           Case{"--kind rooms --seed 1 --size 8 8" + out, "--size"},
+           Case{"--kind rooms --seed -1" + out, "--seed: expected a whole number >= 0"},
+           Case{"--kind rooms" + out, "--seed: expected"},
+           Case{"--kind rooms --seed 1", "--out: expected"},
+           Case{"--seed 1" + out, "--kind: expected a world kind"},
+           Case{"--set tuning --kind rooms --out-dir " + dir.string(), "--kind: not with --set"},
+           Case{"--set train --out-dir " + dir.string(),
+                "--set: expected tuning or test, got 'train'"},
+           Case{"--set test", "--out-dir: expected"},
+           Case{"--set test" + out, "--out: not with --set"},
+           Case{"--kind rooms --seed 1 --out-dir " + dir.string(), "--out-dir: only with --set"},
+           Case{"--kind rooms --seed 1 --out " + (dir / "no" / "w.yaml").string(),
+                (dir / "no" / "w.yaml").string() + ": cannot write world file"},
+       }) {
+    const CliRun r = harmex("world generate " + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << c.args << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << ": " << r.output;
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
