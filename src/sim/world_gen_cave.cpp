@@ -1,10 +1,10 @@
 // Cave: smooth irregular free space. Two octaves of value noise (random values on a coarse
-// lattice, trilinearly interpolated) give a field on blocks of 2 x 2 x 2 cells (0.4 m);
-// its highest share is free, the rest solid; a few passes of a majority cellular automaton
-// round off single-block spikes and slots. Blocks rather than cells: a surface stepping
-// every cell needs a box per step and layer (some 1,500 boxes for 10 x 10 x 3.6 m, against
-// 200-400 on blocks), and a one-cell nook is a face a camera barely sees. All integer
-// arithmetic: the same on every machine.
+// lattice, trilinearly interpolated) give a field on blocks of 2 x 2 x 2 cells (0.4 m); its
+// highest share is free, the rest solid; a few passes of a majority cellular automaton
+// round off single-block spikes and slots, and an opening widens every passage to two
+// blocks. Blocks rather than cells: a surface stepping every cell needs a box per step and
+// layer (some 1,500 boxes for 10 x 10 x 3.6 m, against 100-300 on blocks), and a one-cell
+// nook is a face a camera barely sees. All integer arithmetic: the same on every machine.
 #include <algorithm>
 #include <cstdint>
 
@@ -83,6 +83,29 @@ void smooth(CellGrid& grid) {
   grid = std::move(next);
 }
 
+/// Morphological opening of the free blocks by a cube of 2 x 2 x 2: a free block stays free
+/// only inside some wholly free cube, so no passage is narrower than two blocks (0.8 m), of
+/// the order of the other kinds' doors. A one-block (0.4 m) hole closes for a robot radius
+/// of 0.2 m (explore --robot-radius inflates obstacles by it) and splits the cave.
+void open_free(CellGrid& blocks) {
+  const Eigen::Vector3i& d = blocks.dims();
+  CellGrid opened(d);
+  opened.fill({Eigen::Vector3i::Zero(), d}, true);
+  for (int z = 0; z + 1 < d.z(); ++z) {
+    for (int y = 0; y + 1 < d.y(); ++y) {
+      for (int x = 0; x + 1 < d.x(); ++x) {
+        const CellBox cube{{x, y, z}, {x + 2, y + 2, z + 2}};
+        bool free = true;
+        for (int c = 0; c < 8 && free; ++c) {
+          free = !blocks.solid(cube.lo + Eigen::Vector3i(c & 1, (c >> 1) & 1, c >> 2));
+        }
+        if (free) opened.fill(cube, false);
+      }
+    }
+  }
+  blocks = std::move(opened);
+}
+
 }  // namespace
 
 Layout paint_cave(const WorldGenParams& params, const Cells& cells, Rng& rng) {
@@ -118,6 +141,7 @@ Layout paint_cave(const WorldGenParams& params, const Cells& cells, Rng& rng) {
   CellGrid solid_blocks(bdims);
   for (std::size_t i = 0; i < field.size(); ++i) solid_blocks.set(i, field[i] <= threshold);
   for (int pass = 0; pass < kSmoothingPasses; ++pass) smooth(solid_blocks);
+  open_free(solid_blocks);
 
   Layout layout{CellGrid(dims), true, {}};
   CellGrid& grid = layout.grid;

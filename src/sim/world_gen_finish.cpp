@@ -81,6 +81,56 @@ WorldSpec to_spec(const Layout& layout, const std::string& name, double resoluti
   return spec;
 }
 
+/// The ground truth's cells are the grid's, all free ones reachable; the envelope whole
+/// (enclosed) or the ground whole and the sky open (outdoor).
+bool check_cells(const GroundTruth& truth, const CellGrid& grid, bool enclosed, std::string& why) {
+  const Eigen::Vector3i& d = grid.dims();
+  std::size_t free_cells = 0, sky = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const Eigen::Vector3i c = grid.cell(i);
+    const bool solid = (truth.flags(c) & GroundTruth::kSolid) != 0;
+    if (solid != grid.solid(i)) {
+      why = "the boxes do not cover exactly the solid cells";
+      return false;
+    }
+    if (solid) continue;
+    ++free_cells;
+    sky += c.z() == d.z() - 1;
+    const bool outer = c.x() == 0 || c.y() == 0 || c.z() == 0 || c.x() == d.x() - 1 ||
+                       c.y() == d.y() - 1 || c.z() == d.z() - 1;
+    if (enclosed ? outer : c.z() == 0) {
+      why = enclosed ? "a free cell lies in the envelope" : "a free cell lies in the ground";
+      return false;
+    }
+  }
+  if (!enclosed && sky == 0) {
+    why = "the sky is closed";
+    return false;
+  }
+  if (truth.reachable_cells() != free_cells) {
+    why = "not every free cell is reachable from the start";
+    return false;
+  }
+  return true;
+}
+
+/// Every cell within kStartClearanceCells of the start is reachable.
+bool check_start(const GroundTruth& truth, std::string& why) {
+  const Eigen::Vector3i s = truth.start_index();
+  const int r = kStartClearanceCells;
+  for (int z = -r; z <= r; ++z) {
+    for (int y = -r; y <= r; ++y) {
+      for (int x = -r; x <= r; ++x) {
+        if ((truth.flags(s + Eigen::Vector3i(x, y, z)) & GroundTruth::kReachable) == 0) {
+          why = "the start is not clear";
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 std::optional<WorldSpec> finish_world(Layout& layout, const std::string& name, double resolution_m,
@@ -124,52 +174,16 @@ std::optional<WorldSpec> finish_world(Layout& layout, const std::string& name, d
 bool check_world(const WorldSpec& spec, const CellGrid& grid, bool enclosed, std::string& why) {
   try {
     spec.validate();
-    const World world(spec);
-    const GroundTruth truth(world);
+    const GroundTruth truth{World(spec)};
     if (truth.dims() != grid.dims() || truth.min_index() != Eigen::Vector3i::Zero()) {
       why = "the ground truth's grid is not the layout's";
       return false;
     }
-    const Eigen::Vector3i& d = grid.dims();
-    std::size_t free_cells = 0;
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      const Eigen::Vector3i c = grid.cell(i);
-      const std::uint8_t f = truth.flags(c);
-      const bool solid = (f & GroundTruth::kSolid) != 0;
-      if (solid != grid.solid(i)) {
-        why = "the boxes do not cover exactly the solid cells";
-        return false;
-      }
-      if (solid) continue;
-      ++free_cells;
-      const bool outer = c.x() == 0 || c.y() == 0 || c.z() == 0 || c.x() == d.x() - 1 ||
-                         c.y() == d.y() - 1 || c.z() == d.z() - 1;
-      if (enclosed ? outer : c.z() == 0) {
-        why = enclosed ? "a free cell lies in the envelope" : "a free cell lies in the ground";
-        return false;
-      }
-    }
-    if (truth.reachable_cells() != free_cells) {
-      why = "not every free cell is reachable from the start";
-      return false;
-    }
-    const Eigen::Vector3i s = truth.start_index();
-    const int r = kStartClearanceCells;
-    for (int z = -r; z <= r; ++z) {
-      for (int y = -r; y <= r; ++y) {
-        for (int x = -r; x <= r; ++x) {
-          if ((truth.flags(s + Eigen::Vector3i(x, y, z)) & GroundTruth::kReachable) == 0) {
-            why = "the start is not clear";
-            return false;
-          }
-        }
-      }
-    }
+    return check_cells(truth, grid, enclosed, why) && check_start(truth, why);
   } catch (const Error& e) {
     why = e.what();
     return false;
   }
-  return true;
 }
 
 }  // namespace harmex::sim::detail

@@ -187,7 +187,7 @@ TEST(WorldGenerator, TheTestSetsFirstWorldsArePinned) {
   for (const Pin& pin : {
            Pin{WorldKind::kRooms, 77, 44248, {3.3, 1.5, 0.9}, 66},
            Pin{WorldKind::kMaze, 63, 20075, {7.9, 0.9, 0.7}, 29},
-           Pin{WorldKind::kCave, 290, 22096, {3.7, 1.1, 0.9}, 316},
+           Pin{WorldKind::kCave, 247, 21654, {3.7, 1.1, 0.9}, 316},
            Pin{WorldKind::kHall, 48, 31805, {9.7, 3.3, 1.5}, 351},
            Pin{WorldKind::kCorridors, 33, 26304, {10.3, 2.9, 0.9}, 47},
            Pin{WorldKind::kOutdoor, 34, 40217, {7.5, 3.9, 1.3}, 192},

@@ -16,7 +16,8 @@
 //   kStartMaxHeight_m or less above the floor under it (the lowest floor where it can);
 //   yaw drawn in whole degrees, pitch 0;
 // - enclosed kinds (all but outdoor) have a whole envelope: the outermost cell layer of the
-//   bounds is solid. Outdoor has a solid ground layer under every column and an open sky.
+//   bounds is solid. Outdoor has a solid ground layer under every column, and free cells
+//   in the top and side layers (an open sky and open sides).
 // Each kind draws from its own stream of the seed; a draw that fails a check is drawn again
 // from the next stream (the same way every time); after kMaxDraws failures generate_world
 // throws InvalidArgument.
@@ -37,7 +38,10 @@ enum class WorldKind {
   kCave,       ///< smooth irregular free space: a thresholded value-noise field
   kHall,       ///< one big hall with pillars and furniture-sized boxes
   kCorridors,  ///< a building wing: a corridor with side rooms through doors
-  kOutdoor,    ///< buildings and objects on solid ground under an open sky
+  /// Buildings and objects on solid ground; the sky and the sides open inside the bounds.
+  /// Beyond them the ground goes on and a shell closes the scene, past the camera's range:
+  /// the simulated camera clears no free space along a ray that hits nothing.
+  kOutdoor,
 };
 
 /// "rooms", "maze", "cave", "hall", "corridors", "outdoor" (the CLI's --kind spelling).
