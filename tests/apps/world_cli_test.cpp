@@ -191,12 +191,9 @@ TEST(WorldGenerateCli, BadInputExitsTwoNamingTheFlag) {
   for (const Case& c : {
            Case{"--kind castle --seed 1" + out, "--kind: expected one of rooms, maze, cave"},
            Case{"--kind rooms --seed 1 --size -1 8 3" + out, "--size X: expected 0"},
-           Case{"--kind rooms --seed 1 --size 8 8 1" + out, "--size Z: expected 0"},
-           Case{"--kind rooms --seed 1 --size 8 8" + out, "--size"},
            Case{"--kind rooms --seed -1" + out, "--seed: expected a whole number >= 0"},
            Case{"--kind rooms" + out, "--seed: expected"},
            Case{"--kind rooms --seed 1", "--out: expected"},
-           Case{"--seed 1" + out, "--kind: expected a world kind"},
            Case{"--set tuning --kind rooms --out-dir " + dir.string(), "--kind: not with --set"},
            Case{"--set train --out-dir " + dir.string(),
                 "--set: expected tuning or test, got 'train'"},

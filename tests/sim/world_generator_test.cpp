@@ -341,14 +341,13 @@ TEST(WorldGenerator, AskedSizesAndResolutionsAreKept) {
   EXPECT_EQ(slabs, (std::vector<int>{0, 12, 24, 36}));
 }
 
-TEST(WorldGenerator, EveryWorldOfBothSetsGenerates) {
+TEST(WorldGenerator, EveryWorldOfTheTuningSetGenerates) {
   // generate_world checks its guarantees on every world it returns and throws if a seed
-  // cannot meet them; the sets must never hit that.
-  for (const std::string& set : world_set_names()) {
-    for (WorldKind kind : world_kinds()) {
-      for (std::uint64_t seed : world_set_seeds(set)) {
-        EXPECT_NO_THROW(generate_world(params_for(kind, seed))) << to_string(kind) << " " << seed;
-      }
+  // cannot meet them; the sets must never hit that (the test set: tests/apps, which writes
+  // it with the CLI).
+  for (WorldKind kind : world_kinds()) {
+    for (std::uint64_t seed : world_set_seeds("tuning")) {
+      EXPECT_NO_THROW(generate_world(params_for(kind, seed))) << to_string(kind) << " " << seed;
     }
   }
 }
