@@ -115,11 +115,12 @@ TEST(WorldWriter, NoSolidsIsAnEmptyList) {
 
 TEST(WorldWriter, OctomapAndMeshSolidsReadBackTheSame) {
   const fs::path dir = harmex::testing::temp_dir("world_writer_files");
-  const fs::path obj = dir / "tri.obj";
+  // parse_world only checks that the files exist (World reads them).
+  const fs::path obj = dir / "tri.obj", bt = dir / "a map, with \"quotes\".bt";
   std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(bt) << "not read here";
   sim::WorldSpec spec = awkward_spec();
-  spec.solids.push_back(sim::OctomapSolid{
-      (fs::path(HARMEX_SOURCE_DIR) / "worlds" / "geb079.bt").string(), sim::Texture::kNone});
+  spec.solids.push_back(sim::OctomapSolid{bt.string(), sim::Texture::kNone});
   sim::MeshSolid mesh;
   mesh.file = obj.string();
   mesh.scale = 0.1;
