@@ -6,27 +6,23 @@
 
 #include <cassert>
 #include <cstdint>
-#include <limits>
 #include <random>
+
+#include "harmex/core/seeded_random.hpp"
 
 namespace harmex::sim::detail {
 
 using Rng = std::mt19937_64;
 
-/// Uniform in [lo, hi], both included, by rejection (no modulo bias).
+/// Uniform in [lo, hi], both included (harmex/core/seeded_random.hpp: no modulo bias).
 inline int uniform_int(Rng& rng, int lo, int hi) {
   assert(lo <= hi);
   const std::uint64_t n = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
-  // The largest multiple of n the engine reaches: draws at or above it would favour the
-  // low residues.
-  const std::uint64_t limit = (std::numeric_limits<std::uint64_t>::max() / n) * n;
-  std::uint64_t x = rng();
-  while (x >= limit) x = rng();
-  return static_cast<int>(lo + static_cast<std::int64_t>(x % n));
+  return static_cast<int>(lo + static_cast<std::int64_t>(uniform_below(rng, n)));
 }
 
 /// Uniform in [0, 1) from the top 53 bits: every value exact, no rounding to 1.
-inline double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+inline double uniform01(Rng& rng) { return uniform_unit(rng); }
 
 /// True with probability p.
 inline bool chance(Rng& rng, double p) { return uniform01(rng) < p; }
