@@ -26,6 +26,16 @@ octomap::point3d to_octo(const Eigen::Vector3d& v) {
 
 }  // namespace
 
+IntegrationStats& IntegrationStats::operator+=(const IntegrationStats& other) {
+  rays += other.rays;
+  skipped += other.skipped;
+  traced_rays += other.traced_rays;
+  ray_steps += other.ray_steps;
+  free_updates += other.free_updates;
+  occupied_updates += other.occupied_updates;
+  return *this;
+}
+
 const char* to_string(CellState s) {
   switch (s) {
     case CellState::kUnknown:
@@ -80,13 +90,13 @@ OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 OccupancyMap::OccupancyMap(const OccupancyMap& other)
     : params_(other.params_),
       tree_(std::make_unique<octomap::OcTree>(*other.tree_)),
-      integration_ops_(other.integration_ops_) {}
+      integration_totals_(other.integration_totals_) {}
 
 OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
   if (this != &other) {
     params_ = other.params_;
     tree_ = std::make_unique<octomap::OcTree>(*other.tree_);
-    integration_ops_ = other.integration_ops_;
+    integration_totals_ = other.integration_totals_;
   }
   return *this;
 }
@@ -156,26 +166,40 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
                                                const Eigen::Vector3d& origin, double max_range_m) {
   if (!finite(origin)) throw InvalidArgument("integrate: sensor origin has a NaN");
   IntegrationStats stats;
+  // The rays to trace: one per valid point, or with discretize one per end voxel, to its
+  // centre, exactly as OctoMap's computeDiscreteUpdate builds them (so that the result
+  // matches graph2tree -discretize). A point outside the tree's key range has no voxel to
+  // merge into and is traced as it is (computeUpdate then skips it, as it would anyway).
   octomap::Pointcloud cloud;
   cloud.reserve(points_world.size());
+  octomap::KeySet end_voxels;
   for (const auto& p : points_world) {
     ++stats.rays;
     if (!finite(p)) {
       ++stats.skipped;
       continue;
     }
-    cloud.push_back(to_octo(p));
-    // OctoMap's traversal (computeRayKeys) steps one key along one axis at a time, so a
-    // beam from the origin's cell to its end cell visits 1 + the sum of |key change| cells.
-    // A beam beyond max range ends there (and clears free space only).
-    Eigen::Vector3d end = p;
-    const double length = (p - origin).norm();
-    if (max_range_m > 0.0 && length > max_range_m) {
-      end = origin + (p - origin) * (max_range_m / length);
+    const octomap::point3d q = to_octo(p);
+    octomap::OcTreeKey key;
+    if (!params_.discretize || !tree_->coordToKeyChecked(q, key)) {
+      cloud.push_back(q);
+    } else if (end_voxels.insert(key).second) {
+      cloud.push_back(tree_->keyToCoord(key));
     }
-    octomap::OcTreeKey from, to;
-    if (tree_->coordToKeyChecked(to_octo(origin), from) &&
-        tree_->coordToKeyChecked(to_octo(end), to)) {
+  }
+  stats.traced_rays = cloud.size();
+  // OctoMap's traversal (computeRayKeys) steps one key along one axis at a time, so a
+  // ray from the origin's cell to its end cell visits 1 + the sum of |key change| cells.
+  // A ray beyond max range ends there (and clears free space only).
+  octomap::OcTreeKey from;
+  if (tree_->coordToKeyChecked(to_octo(origin), from)) {
+    const double range = max_range_m > 0.0 ? max_range_m : -1.0;
+    for (const octomap::point3d& q : cloud) {
+      Eigen::Vector3d end(q.x(), q.y(), q.z());
+      const double length = (end - origin).norm();
+      if (range > 0.0 && length > range) end = origin + (end - origin) * (range / length);
+      octomap::OcTreeKey to;
+      if (!tree_->coordToKeyChecked(to_octo(end), to)) continue;
       std::uint64_t steps = 1;
       for (int a = 0; a < 3; ++a) {
         steps += static_cast<std::uint64_t>(std::abs(int(from[a]) - int(to[a])));
@@ -194,7 +218,7 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
   for (const auto& key : occupied_cells) tree_->updateNode(key, true);
   stats.free_updates = free_cells.size();
   stats.occupied_updates = occupied_cells.size();
-  integration_ops_ += stats.ops();
+  integration_totals_ += stats;
   return stats;
 }
 
@@ -227,6 +251,8 @@ IntegrationStats OccupancyMap::integrate_depth(const DepthImage& depth,
   IntegrationStats stats = integrate_cloud(points, T_world_camera.translation(), max_range_m);
   stats.rays += skipped;
   stats.skipped += skipped;
+  integration_totals_.rays += skipped;
+  integration_totals_.skipped += skipped;
   return stats;
 }
 

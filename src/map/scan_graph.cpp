@@ -77,10 +77,7 @@ ScanGraphStats integrate_scan_graph(OccupancyMap& map, const std::string& path,
     const IntegrationStats s = map.integrate_cloud(points, {o.x(), o.y(), o.z()}, max_range_m);
     ++stats.scans;
     stats.points += points.size();
-    stats.integration.rays += s.rays;
-    stats.integration.skipped += s.skipped;
-    stats.integration.free_updates += s.free_updates;
-    stats.integration.occupied_updates += s.occupied_updates;
+    stats.integration += s;
   }
   return stats;
 }

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <octomap/OcTree.h>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 
 #include "harmex/core/error.hpp"
 #include "harmex/map/dense_grid.hpp"
@@ -47,9 +49,10 @@ TEST(OccupancyMap, DepthImageOfPlaneMarksPlaneOccupiedFrontFreeBehindUnknown) {
   EXPECT_EQ(stats.skipped, 0u);
   EXPECT_GT(stats.occupied_updates, 0u);
   EXPECT_GT(stats.free_updates, stats.occupied_updates);
+  EXPECT_EQ(stats.ops(), 32u * 24u);  // Table I's unit: one per pixel
   EXPECT_EQ(map.integration_ops(), stats.ops());
   // Neighbouring beams share cells: more ray steps than cells updated.
-  EXPECT_GT(stats.ops(), stats.free_updates + stats.occupied_updates);
+  EXPECT_GT(stats.ray_steps, stats.free_updates + stats.occupied_updates);
   // Along the optical axis: free in front, occupied at the wall, unknown behind.
   for (double x = 0.15; x < 1.95; x += 0.1) {
     EXPECT_EQ(map.state_at({x, 0.05, 0.05}), CellState::kFree) << "x=" << x;
@@ -63,9 +66,10 @@ TEST(OccupancyMap, DepthImageOfPlaneMarksPlaneOccupiedFrontFreeBehindUnknown) {
   for (const auto& c : map.occupied_centers()) EXPECT_NEAR(c.x(), 2.05, 1e-4);
 }
 
-TEST(OccupancyMap, IntegrationOpsCountTheCellsEachBeamStepsThrough) {
+TEST(OccupancyMap, CellStepsCountTheCellsEachTracedRayStepsThrough) {
   MapParams params;
   params.resolution_m = 0.1;
+  params.discretize = false;  // every beam traced as it is
   OccupancyMap map(params);
   const Eigen::Vector3d origin(0.05, 0.05, 0.05);
   // Along x, 20 cells on: the origin's cell, 19 free ones, the end cell.
@@ -78,11 +82,92 @@ TEST(OccupancyMap, IntegrationOpsCountTheCellsEachBeamStepsThrough) {
   // Two identical beams: twice the steps, each cell still updated once.
   s = map.integrate_cloud({{2.05, 0.05, 0.05}, {2.05, 0.05, 0.05}}, origin, 10.0);
   EXPECT_EQ(s.ray_steps, 42u);
+  EXPECT_EQ(s.traced_rays, 2u);
   EXPECT_EQ(s.free_updates + s.occupied_updates, 21u);
   // Beyond max range the beam stops there: 1 + 10 cells to x = 1.05.
   s = map.integrate_cloud({{4.05, 0.05, 0.05}}, origin, 1.0);
   EXPECT_EQ(s.ray_steps, 11u);
-  EXPECT_EQ(map.integration_ops(), 21u + 6u + 42u + 11u);
+  EXPECT_EQ(map.integration_totals().ray_steps, 21u + 6u + 42u + 11u);
+  EXPECT_EQ(map.integration_totals().traced_rays, 5u);
+}
+
+TEST(OccupancyMap, IntegrationOpsAreRaysCastOnePerValidBeam) {
+  MapParams params;
+  params.resolution_m = 0.1;
+  OccupancyMap map(params);
+  const Eigen::Vector3d origin(0.05, 0.05, 0.05);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // A hit, a beam beyond max range (it still clears) and an invalid point: two rays cast.
+  IntegrationStats s =
+      map.integrate_cloud({{0.85, 0.05, 0.05}, {9.0, 0.05, 0.05}, {nan, 0, 0}}, origin, 2.0);
+  EXPECT_EQ(s.rays, 3u);
+  EXPECT_EQ(s.skipped, 1u);
+  EXPECT_EQ(s.rays_cast(), 2u);
+  EXPECT_EQ(s.ops(), 2u);
+  // Depth images count per pixel, invalid pixels left out, in the totals as well.
+  PlaneScene scene;
+  DepthImage d = scene.depth();
+  d.depth_m[0] = 0.0f;
+  d.depth_m[1] = std::numeric_limits<float>::quiet_NaN();
+  s = map.integrate_depth(d, scene.k, scene.pose, 10.0);
+  EXPECT_EQ(s.rays, 32u * 24u);
+  EXPECT_EQ(s.ops(), 32u * 24u - 2u);
+  EXPECT_EQ(map.integration_ops(), 2u + 32u * 24u - 2u);
+  EXPECT_EQ(map.integration_totals().rays, 3u + 32u * 24u);
+  EXPECT_EQ(map.integration_totals().skipped, 3u);
+}
+
+// OctoMap's computeDiscreteUpdate: one ray per end voxel, traced to its centre.
+TEST(OccupancyMap, DiscretisedInsertionTracesOneRayPerEndVoxel) {
+  MapParams params;
+  params.resolution_m = 0.1;
+  params.discretize = true;
+  const Eigen::Vector3d origin(0.05, 0.05, 0.05);
+  // Three points in the voxel [2.0, 2.1) x [0, 0.1)^2, one in the next: two rays.
+  OccupancyMap map(params);
+  IntegrationStats s = map.integrate_cloud(
+      {{2.01, 0.01, 0.02}, {2.09, 0.08, 0.05}, {2.05, 0.03, 0.09}, {2.15, 0.05, 0.05}}, origin,
+      10.0);
+  EXPECT_EQ(s.rays_cast(), 4u);  // the paper's count is unchanged
+  EXPECT_EQ(s.traced_rays, 2u);
+  EXPECT_EQ(s.ray_steps, 21u + 22u);
+  EXPECT_EQ(map.state_at({2.05, 0.05, 0.05}), CellState::kOccupied);
+  EXPECT_EQ(map.state_at({2.15, 0.05, 0.05}), CellState::kOccupied);
+
+  // A whole image: as many rays as distinct end voxels, the same occupied voxels as the
+  // exact insertion, and free space that differs from it a little.
+  PlaneScene scene;
+  scene.wall_x = 2.02;  // off the voxel centres, so that the traced rays do move
+  std::set<std::array<int, 3>> end_voxels;
+  for (int v = 0; v < scene.k.height; ++v) {
+    for (int u = 0; u < scene.k.width; ++u) {
+      const Eigen::Vector3d p =
+          scene.pose * (scene.k.ray(u, v) * (scene.wall_x - scene.pose.translation().x()));
+      end_voxels.insert({static_cast<int>(std::floor(p.x() / 0.1)),
+                         static_cast<int>(std::floor(p.y() / 0.1)),
+                         static_cast<int>(std::floor(p.z() / 0.1))});
+    }
+  }
+  OccupancyMap merged(params);
+  s = merged.integrate_depth(scene.depth(), scene.k, scene.pose, 10.0);
+  EXPECT_EQ(s.traced_rays, end_voxels.size());
+  EXPECT_LT(s.traced_rays, s.rays_cast() / 2);
+  params.discretize = false;  // the default
+  OccupancyMap exact(params);
+  const IntegrationStats e = exact.integrate_depth(scene.depth(), scene.k, scene.pose, 10.0);
+  EXPECT_EQ(e.traced_rays, e.rays_cast());
+  EXPECT_EQ(s.occupied_updates, e.occupied_updates);
+  EXPECT_EQ(merged.occupied_centers().size(), exact.occupied_centers().size());
+  const DenseGrid a = extract_grid(merged);
+  const DenseGrid b = extract_grid(exact);
+  ASSERT_EQ(a.dims(), b.dims());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differ += a.state(i) != b.state(i);
+  EXPECT_GT(differ, 0u);  // not vacuous: the rays did move
+  // Measured: 70 of the exact insertion's 1258 free cells are not cleared by the 165 merged
+  // rays (5.6 %), and no other cell differs: one ray to a voxel's centre passes fewer cells
+  // than the several rays to the points in it.
+  EXPECT_LT(static_cast<double>(differ), 0.1 * static_cast<double>(b.count(CellState::kFree)));
 }
 
 TEST(OccupancyMap, BeamsBeyondMaxRangeClearButMarkNothing) {

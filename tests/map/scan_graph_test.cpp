@@ -14,29 +14,42 @@
 namespace harmex::map {
 namespace {
 
-TEST(ScanGraph, MatchesOctomapGraph2tree) {
+// Exact insertion against graph2tree, discretised against graph2tree -discretize.
+class ScanGraphMatches : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ScanGraphMatches, OctomapGraph2tree) {
+  const bool discretize = GetParam();
   const std::string graph = harmex::testing::shared_data("octomap/spherical_scan.graph");
   HARMEX_REQUIRE_FILE(graph);
   if (std::system("command -v graph2tree >/dev/null 2>&1") != 0) {
     if (harmex::testing::require_data()) FAIL() << "graph2tree (octomap-tools) is not installed";
     GTEST_SKIP() << "graph2tree (octomap-tools) is not installed";
   }
-  const auto dir = std::filesystem::temp_directory_path() / "harmex_graph2tree";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   (std::string("harmex_graph2tree") + (discretize ? "_discrete" : ""));
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "ref.bt").string();
-  const std::string cmd =
-      "graph2tree -i '" + graph + "' -o '" + out + "' -res 0.1 -m 8 >/dev/null 2>&1";
+  const std::string cmd = "graph2tree -i '" + graph + "' -o '" + out + "' -res 0.1 -m 8" +
+                          (discretize ? " -discretize" : "") + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   // graph2tree writes the full-probability tree to <out>.ot.
   const OccupancyMap reference = OccupancyMap::load(out + ".ot");
 
   MapParams params;
   params.resolution_m = 0.1;
+  params.discretize = discretize;
   OccupancyMap ours(params);
   const ScanGraphStats stats = integrate_scan_graph(ours, graph, 8.0);
   EXPECT_EQ(stats.scans, 1u);
   EXPECT_EQ(stats.points, 10201u);
-  EXPECT_GT(ours.integration_ops(), 10201u);
+  EXPECT_EQ(ours.integration_ops(), 10201u);  // one per point (all valid)
+  EXPECT_EQ(stats.integration.ops(), 10201u);
+  if (discretize) {
+    EXPECT_LT(stats.integration.traced_rays, 10201u);
+  } else {
+    EXPECT_EQ(stats.integration.traced_rays, 10201u);
+  }
+  EXPECT_GT(stats.integration.ray_steps, stats.integration.traced_rays);
 
   // Same occupied and free leaves: compare on the common dense grid.
   Eigen::Vector3d lo, hi, lo2, hi2;
@@ -52,6 +65,11 @@ TEST(ScanGraph, MatchesOctomapGraph2tree) {
   EXPECT_EQ(a.cells(), b.cells());
   std::filesystem::remove_all(dir);
 }
+
+INSTANTIATE_TEST_SUITE_P(ScanGraph, ScanGraphMatches, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return info.param ? std::string("Discretized") : std::string("Exact");
+                         });
 
 TEST(ScanGraph, MissingOrBadFileIsAnError) {
   OccupancyMap map;

@@ -30,23 +30,49 @@ struct MapParams {
   double clamp_min = 0.1192;         ///< OctoMap's lower clamping threshold (probability)
   double clamp_max = 0.971;          ///< OctoMap's upper clamping threshold (probability)
   double occupancy_threshold = 0.5;  ///< occupied above, free at or below
+  /// OctoMap's discretised insertion (OcTree::computeDiscreteUpdate, graph2tree -discretize):
+  /// the beams whose end points fall in the same voxel are traced once, to that voxel's
+  /// centre. Eq. (13) is applied as before (a voxel is updated at most once per scan, occupied
+  /// winning over free, so the occupied voxels are the same); the free ones are those the
+  /// rays to the centres pass. It traces about one ray per visible surface voxel whatever
+  /// the image size: paper_room's first scan at 512 x 384 traces 469 of 196,608 beams (6 ms
+  /// against 79 ms exact, build/bench/harmex_bench_scan). Off by default (and the paper's,
+  /// section VI: "for each pixel in the depth image, a beam is cast") because its map is
+  /// wrong in the walls: a ray to the centre of a voxel behind the surface enters it through
+  /// a neighbouring wall voxel (the traversal steps one axis at a time) and clears that one,
+  /// 34 voxels inside solids on that first scan at 128 x 96, 36 at 512 x 384, where the exact
+  /// insertion's beams end just inside the surface. It explores worse: at 128 x 96, harmonic,
+  /// each world's start, 1.36-1.96x the scans on maze, office, paper_room_51, pillars and
+  /// two_floors (paper_room 95 against 132), leaving 0.01-0.15 % of the surface unmapped
+  /// where the exact insertion mapped all of it.
+  bool discretize = false;
 
   /// Throws InvalidArgument naming the field.
   void validate() const;
 };
 
-/// What one integration did. `ops` is the paper's "integration ops" (Table I: "the
-/// approximate number of raytracing operations used to fuse depth measurements"): the cells
-/// each beam's ray traversal steps through, its end cell included, summed over the beams.
-/// OctoMap then merges the beams' cells so that each cell is updated once per scan
-/// (free_updates, occupied_updates: far fewer, as neighbouring beams share most cells).
+/// What one integration did, or (OccupancyMap::integration_totals) all of them. `ops()` is
+/// the paper's "integration ops" (Table I: "the approximate number of raytracing operations
+/// used to fuse depth measurements"), counted as the paper's figures count them: one per
+/// beam, i.e. per pixel of a depth image. Table I's per-scan figures, 18e6 / 90 = 2.0e5 and
+/// 25e6 / 130 = 1.9e5, are the Bumblebee2's 512 x 384 = 1.97e5 pixels; a cell-step count
+/// would be ten times that or more. The work OctoMap does is counted beside it: the rays it
+/// traces (one per beam, or one per end voxel with MapParams::discretize) and the cells
+/// those rays step through. OctoMap then merges the traced cells so that each cell is
+/// updated once per scan (free_updates, occupied_updates: far fewer still, as neighbouring
+/// beams share most cells).
 struct IntegrationStats {
-  std::uint64_t rays = 0;
-  std::uint64_t skipped = 0;  ///< invalid depths (NaN, 0, inf)
-  std::uint64_t ray_steps = 0;
+  std::uint64_t rays = 0;         ///< points offered, valid or not
+  std::uint64_t skipped = 0;      ///< invalid depths (NaN, 0, inf): no beam
+  std::uint64_t traced_rays = 0;  ///< rays traced: one per beam, or per end voxel (discretize)
+  std::uint64_t ray_steps = 0;    ///< cells the traced rays step through, end cells included
   std::uint64_t free_updates = 0;
   std::uint64_t occupied_updates = 0;
-  std::uint64_t ops() const { return ray_steps; }
+  /// Beams inserted: every valid point, whether it ends in a hit or at max range.
+  std::uint64_t rays_cast() const { return rays - skipped; }
+  /// Table I's integration ops: rays cast.
+  std::uint64_t ops() const { return rays_cast(); }
+  IntegrationStats& operator+=(const IntegrationStats& other);
 };
 
 class OccupancyMap {
@@ -72,13 +98,17 @@ class OccupancyMap {
 
   /// Integrates world-frame points seen from `origin`. Beams longer than max_range_m
   /// (max_range_m <= 0: no limit) clear free space up to the range, mark nothing occupied.
+  /// With params().discretize, OctoMap's computeDiscreteUpdate (see MapParams::discretize).
   IntegrationStats integrate_cloud(const std::vector<Eigen::Vector3d>& points_world,
                                    const Eigen::Vector3d& origin, double max_range_m);
 
   CellState state_at(const Eigen::Vector3d& point) const;
   double resolution_m() const;
   const MapParams& params() const { return params_; }
-  std::uint64_t integration_ops() const { return integration_ops_; }
+  /// Table I's integration ops over every integration so far (integration_totals().ops()).
+  std::uint64_t integration_ops() const { return integration_totals_.ops(); }
+  /// Every integration's stats summed (copied with the map).
+  const IntegrationStats& integration_totals() const { return integration_totals_; }
 
   /// Axis-aligned box of all known (free or occupied) leaves; false if the map is empty.
   bool known_bounds(Eigen::Vector3d& min, Eigen::Vector3d& max) const;
@@ -96,7 +126,7 @@ class OccupancyMap {
 
   MapParams params_;
   std::unique_ptr<octomap::OcTree> tree_;
-  std::uint64_t integration_ops_ = 0;
+  IntegrationStats integration_totals_;
 };
 
 }  // namespace harmex::map

@@ -1,6 +1,7 @@
 // Reads OctoMap's ScanGraph files (a sequence of point clouds with their 6-DOF poses, as
 // recorded by a laser scanner) and integrates every scan into an OccupancyMap, the same
-// way OctoMap's own graph2tree does.
+// way OctoMap's own graph2tree does (graph2tree -discretize where the map's
+// MapParams::discretize is set).
 #pragma once
 
 #include <string>
