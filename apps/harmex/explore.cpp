@@ -98,8 +98,11 @@ void print_summary(std::ostream& os, const io::RunInfo& info, const explore::Exp
   row("termination", std::string(explore::to_string(r.termination)) + " (" + r.message + ")");
   row("path length", num(r.path_length_m, 2) + " m");
   row("scans", std::to_string(r.scans));
-  row("integration ops", num(static_cast<double>(r.integration_ops) / 1e6, 2) + " x 10^6");
-  row("planning ops", num(static_cast<double>(r.planning_ops) / 1e6, 2) + " x 10^6");
+  const auto millions = [&](std::uint64_t v) { return num(static_cast<double>(v) / 1e6, 2); };
+  row("integration ops", millions(r.integration_ops) + " x 10^6 rays cast (" +
+                             millions(r.integration_traced_rays) + " traced, " +
+                             millions(r.integration_cell_steps) + " cell steps)");
+  row("planning ops", millions(r.planning_ops) + " x 10^6");
   row("explored surface", num(100.0 * r.explored_surface_fraction, 2) + " %");
   row("explored volume", num(100.0 * r.explored_volume_fraction, 2) + " %");
   row("frontier cells left", std::to_string(r.frontier_cells_left));

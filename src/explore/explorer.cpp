@@ -207,7 +207,10 @@ void Run::scan_and_integrate() {
   }
   r_.time_s.integrate += seconds_since(t0);
   ++r_.scans;
-  r_.integration_ops = r_.map.integration_ops();
+  const map::IntegrationStats& integrated = r_.map.integration_totals();
+  r_.integration_ops = integrated.ops();
+  r_.integration_traced_rays = integrated.traced_rays;
+  r_.integration_cell_steps = integrated.ray_steps;
   r_.path.back().estimated_position = poses_.believed;
   if (coverage_) {
     const CoverageSample cov = coverage_(r_.map);
@@ -240,6 +243,8 @@ plan::PlanResult Run::plan_path(const map::DenseGrid& grid) {
       planner_.plan({grid, here_, poses_.believed_yaw_deg, poses_.believed_pitch_deg});
   ++r_.replans;
   r_.planning_ops += planned.planning_ops;
+  r_.planning_cell_steps += planned.planning_cell_steps;
+  r_.planning_search_expansions += planned.search_expansions;
   r_.fallbacks += planned.fallbacks;
   r_.time_s.solve += planned.solve_time_s;
   r_.time_s.plan += planned.plan_time_s;

@@ -111,7 +111,11 @@ nlohmann::json metrics_json(const RunInfo& info, const explore::ExplorationResul
   put(k::kPlansSkipped, r.plans_skipped);
   put(k::kSolves, r.solves);
   put(k::kIntegrationOps, r.integration_ops);
+  put(k::kIntegrationTracedRays, r.integration_traced_rays);
+  put(k::kIntegrationCellSteps, r.integration_cell_steps);
   put(k::kPlanningOps, r.planning_ops);
+  put(k::kPlanningCellSteps, r.planning_cell_steps);
+  put(k::kPlanningSearchExpansions, r.planning_search_expansions);
   put(k::kExploredSurfaceFraction, r.explored_surface_fraction);
   put(k::kExploredVolumeFraction, r.explored_volume_fraction);
   put(k::kFrontierCellsLeft, r.frontier_cells_left);

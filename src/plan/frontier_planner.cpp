@@ -117,7 +117,8 @@ int FrontierPlanner::score_impl(const DenseGrid& grid, const Eigen::Vector3d& po
     }
     return true;
   };
-  if (grid.contains(map::GridGeometry::floor_cell(ray.start))) {
+  const bool inside = grid.contains(map::GridGeometry::floor_cell(ray.start));
+  if (inside) {
     for (const Eigen::Vector3d& camera_ray : rays) {
       ray.direction = r * camera_ray;
       if (two_d) ray.direction.z() = 0.0;
@@ -125,10 +126,11 @@ int FrontierPlanner::score_impl(const DenseGrid& grid, const Eigen::Vector3d& po
     }
   }
   scratch.visited = visited;
+  scratch.rays = inside ? rays.size() : 0;
   const int count = static_cast<int>(scratch.seen.size());
   if (stats) {
     stats->frontier_cells = count;
-    stats->rays = rays.size();
+    stats->rays = scratch.rays;
     stats->cells_visited = visited;
     std::vector<std::size_t> sorted = scratch.seen;
     std::sort(sorted.begin(), sorted.end());
@@ -162,13 +164,14 @@ PlanResult FrontierPlanner::plan(const PlanRequest& request) {
     double yaw_deg = 0.0, pitch_deg = 0.0;
     std::vector<std::size_t> seen;
   } best;
-  std::uint64_t ops = 0;
+  std::uint64_t rays_cast = 0, cells_visited = 0;
   bool best_is_kept = false;
   const auto consider = [&](const CellIndex& cell, double yaw, double pitch, bool kept) {
     Eigen::Vector3d position = grid.center(cell);
     if (grid.is_2d()) position.z() = request.sensor_position.z();
     const int s = score_impl(grid, position, yaw, pitch, &fs.frontier, scratch, nullptr);
-    ops += scratch.visited;
+    rays_cast += scratch.rays;
+    cells_visited += scratch.visited;
     const double distance = (position - request.sensor_position).norm();
     // Most frontier cells wins; among equals the kept goal, else the nearer pose, else the
     // earlier draw.
@@ -205,7 +208,10 @@ PlanResult FrontierPlanner::plan(const PlanRequest& request) {
   if (best.score == 0) {
     // No hypothesis sees a frontier (a small one far away): go to the nearest instead.
     PlanResult fallback = fallback_.plan(request);
-    fallback.planning_ops += ops;
+    // The wavefront's expansions are its search_expansions; the rays cast before it are
+    // this plan's planning ops.
+    fallback.planning_ops = rays_cast;
+    fallback.planning_cell_steps = cells_visited;
     fallback.solve_time_s += result.solve_time_s;
     fallback.message =
         "no candidate pose sees a frontier cell, nearest frontier instead: " + fallback.message;
@@ -222,7 +228,9 @@ PlanResult FrontierPlanner::plan(const PlanRequest& request) {
   const auto t1 = std::chrono::steady_clock::now();
   const plan::AStarResult route = plan::astar(grid, *start, best.cell);
   result.plan_time_s = seconds_since(t1);
-  result.planning_ops = ops + route.expansions;
+  result.planning_ops = rays_cast;
+  result.planning_cell_steps = cells_visited;
+  result.search_expansions = route.expansions;
   if (!route.found()) {
     result.status = PlanStatus::kUnreachable;
     result.message = std::string("A* to the best pose failed: ") + plan::to_string(route.status);

@@ -73,6 +73,7 @@ PlanResult NearestFrontierPlanner::plan(const PlanRequest& request) {
   const auto t1 = std::chrono::steady_clock::now();
   const plan::AStarResult wave = plan::nearest_path(grid, *start, goals);
   result.planning_ops = wave.expansions;
+  result.search_expansions = wave.expansions;
   if (!wave.found()) {
     result.plan_time_s = seconds_since(t1);
     result.status = PlanStatus::kUnreachable;

@@ -338,6 +338,7 @@ TEST(FrontierPlanner, IsDeterministicForASeed) {
     EXPECT_EQ(ra.path, rb.path);
     EXPECT_EQ(ra.goal_view_direction, rb.goal_view_direction);
     EXPECT_EQ(ra.planning_ops, rb.planning_ops);
+    EXPECT_EQ(ra.planning_cell_steps, rb.planning_cell_steps);
   }
 }
 
@@ -376,10 +377,11 @@ TEST(FrontierPlanner, KeepsItsGoalUnlessAFreshPoseSeesMore) {
   EXPECT_GT(drops_without, 0);  // the property above is not a given
 }
 
-TEST(FrontierPlanner, PlanningOpsAreRayCellVisitsPlusExpansions) {
+TEST(FrontierPlanner, PlanningOpsAreRaysCastWithCellVisitsAndExpansionsBeside) {
   // A known 6 x 6 square in a ring of unknown cells: every ray of every pose ends on the
   // ring, so each pose sees a frontier and no fallback happens. With N = 1 the ops are that
-  // pose's ray-cell visits, as score() reports them, plus the A* expansions.
+  // pose's rays (Table I: N * W * H), its ray-cell visits as score() reports them are the
+  // cell steps, and the A* expansions are kept apart.
   for (const bool two_d : {true, false}) {
     SCOPED_TRACE(two_d ? "2D" : "3D");
     const int nz = two_d ? 1 : 8;
@@ -402,7 +404,16 @@ TEST(FrontierPlanner, PlanningOpsAreRayCellVisitsPlusExpansions) {
     EXPECT_GT(planner.score(g, r.path.back(), yaw, pitch, &stats), 0);
     EXPECT_EQ(stats.rays, static_cast<std::uint64_t>(two_d ? p.rays_w : p.rays_w * p.rays_h));
     const plan::AStarResult route = plan::astar(g, start, *sensor_cell(g, r.path.back()));
-    EXPECT_EQ(r.planning_ops, stats.cells_visited + route.expansions);
+    EXPECT_EQ(r.planning_ops, stats.rays);
+    EXPECT_EQ(r.planning_cell_steps, stats.cells_visited);
+    EXPECT_GT(r.planning_cell_steps, r.planning_ops);  // a ray visits a cell or more
+    EXPECT_EQ(r.search_expansions, route.expansions);
+    // N poses: N * W * H rays.
+    p.candidates = 7;
+    FrontierPlanner seven(c, p);
+    const PlanResult r7 = seven.plan({g, g.center(start), 0.0, 0.0});
+    ASSERT_EQ(r7.status, PlanStatus::kPath) << r7.message;
+    EXPECT_EQ(r7.planning_ops, 7 * stats.rays);
   }
 }
 
@@ -422,7 +433,11 @@ TEST(FrontierPlanner, FallsBackToTheNearestFrontierWhenNoPoseSeesOne) {
   EXPECT_EQ(*r.target, CellIndex(198, 0, 0));
   EXPECT_TRUE(r.path.back().isApprox(g.center({198, 0, 0})));
   EXPECT_TRUE(r.goal_view_direction.isApprox(Eigen::Vector3d::UnitX()));
-  EXPECT_GT(r.planning_ops, 198u);  // the wavefront's expansions are counted
+  // The three poses' rays (a 2D grid: one row of rays_w) are the planning ops, the
+  // wavefront's expansions kept beside them.
+  ASSERT_TRUE(g.is_2d());
+  EXPECT_EQ(r.planning_ops, 3u * static_cast<std::uint64_t>(p.rays_w));
+  EXPECT_GT(r.search_expansions, 198u);
 }
 
 TEST(FrontierPlanner, NoFrontierSensorFrontierAndOutside) {

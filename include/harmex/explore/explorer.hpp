@@ -51,13 +51,13 @@ struct TraceRow {
   double volume_fraction = 0.0;
   int solve_iterations = 0;
   double solve_time_s = 0.0;
-  std::uint64_t planning_ops = 0;
-  std::uint64_t integration_ops = 0;
-  int fallbacks = 0;         ///< streamline fallbacks of this scan's plan
-  bool planned = false;      ///< a plan was made (not a scan on a kept course)
-  int solves = 0;            ///< field solves of this scan's plan (harmonic)
-  double grid_time_s = 0.0;  ///< Boundaries: building the planning grid
-  double plan_time_s = 0.0;  ///< the streamline or path search of this scan's plan
+  std::uint64_t planning_ops = 0;     ///< this scan's plan's (ExplorationResult::planning_ops)
+  std::uint64_t integration_ops = 0;  ///< all scans' so far (ExplorationResult::integration_ops)
+  int fallbacks = 0;                  ///< streamline fallbacks of this scan's plan
+  bool planned = false;               ///< a plan was made (not a scan on a kept course)
+  int solves = 0;                     ///< field solves of this scan's plan (harmonic)
+  double grid_time_s = 0.0;           ///< Boundaries: building the planning grid
+  double plan_time_s = 0.0;           ///< the streamline or path search of this scan's plan
 };
 
 /// A horizontal slice through the planning grid at a scan, for the field figure (Fig. 2c).
@@ -92,8 +92,16 @@ struct ExplorationResult {
   int replans = 0;        ///< plans made (a solve each, for the harmonic planner)
   int plans_skipped = 0;  ///< scans on a course still good, where no plan was made
   int solves = 0;         ///< field solves over all plans (harmonic; tightenings included)
+  /// Table I's integration ops: rays cast, one per valid pixel of every scan integrated
+  /// (map::IntegrationStats::ops()).
   std::uint64_t integration_ops = 0;
+  std::uint64_t integration_traced_rays = 0;  ///< rays OctoMap traced (fewer if discretised)
+  std::uint64_t integration_cell_steps = 0;   ///< cells the traced rays stepped through
+  /// Table I's planning ops (plan::PlanResult::planning_ops): solver cell updates
+  /// (harmonic), rays cast to score poses (frontier), wavefront expansions (nearest-frontier).
   std::uint64_t planning_ops = 0;
+  std::uint64_t planning_cell_steps = 0;         ///< cells the frontier's scoring rays visited
+  std::uint64_t planning_search_expansions = 0;  ///< A* and wavefront expansions
   double explored_surface_fraction = 0.0;
   double explored_volume_fraction = 0.0;
   std::size_t frontier_cells_left = 0;

@@ -42,8 +42,14 @@ inline constexpr MetricsKey kScans{"scans"};
 inline constexpr MetricsKey kReplans{"replans"};
 inline constexpr MetricsKey kPlansSkipped{"plans_skipped"};
 inline constexpr MetricsKey kSolves{"solves"};
+// Table I's ops in the paper's units (rays cast per pixel; solver cell updates or the
+// frontier's rays cast), and beside them the work they stand for (ExplorationResult).
 inline constexpr MetricsKey kIntegrationOps{"integration_ops"};
+inline constexpr MetricsKey kIntegrationTracedRays{"integration_traced_rays"};
+inline constexpr MetricsKey kIntegrationCellSteps{"integration_cell_steps"};
 inline constexpr MetricsKey kPlanningOps{"planning_ops"};
+inline constexpr MetricsKey kPlanningCellSteps{"planning_cell_steps"};
+inline constexpr MetricsKey kPlanningSearchExpansions{"planning_search_expansions"};
 inline constexpr MetricsKey kExploredSurfaceFraction{"explored_surface_fraction"};
 inline constexpr MetricsKey kExploredVolumeFraction{"explored_volume_fraction"};
 inline constexpr MetricsKey kFrontierCellsLeft{"frontier_cells_left"};
@@ -67,9 +73,11 @@ inline constexpr std::array kAll = {
     kBoundsMax,
     // What the explorer measured.
     kTermination, kTerminationMessage, kPathLengthM, kScans, kReplans, kPlansSkipped, kSolves,
-    kIntegrationOps, kPlanningOps, kExploredSurfaceFraction, kExploredVolumeFraction,
-    kFrontierCellsLeft, kUnreachableFrontierCells, kFallbacks, kAteM, kDriftPercent, kPoseFailures,
-    kRelocations, kTimeSense, kTimeIntegrate, kTimeGrid, kTimeSolve, kTimePlan, kTimeTotal};
+    kIntegrationOps, kIntegrationTracedRays, kIntegrationCellSteps, kPlanningOps,
+    kPlanningCellSteps, kPlanningSearchExpansions, kExploredSurfaceFraction,
+    kExploredVolumeFraction, kFrontierCellsLeft, kUnreachableFrontierCells, kFallbacks, kAteM,
+    kDriftPercent, kPoseFailures, kRelocations, kTimeSense, kTimeIntegrate, kTimeGrid, kTimeSolve,
+    kTimePlan, kTimeTotal};
 
 /// The columns runs.csv leads with, in the order a reader wants them; the run's other keys
 /// follow in the file's order.

@@ -18,8 +18,11 @@
 // In a 2D grid (grid.is_2d()) poses lie in the plane with pitch 0, and the camera sees the
 // plane through the one horizontal row of its image, so a pose casts rays_w rays.
 //
-// Planning ops (Table I): the number of grid cells visited by all rays of all candidates,
-// plus the A* expansions (and the wavefront's, on a fallback).
+// Planning ops (Table I): the rays cast by all candidates, N * W * H, the paper's count ("for
+// N poses it must perform N * W * H raytracing operations"; its A* is "negligible" and left
+// out). The grid cells those rays visit (PlanResult::planning_cell_steps) and the A*
+// expansions (and the wavefront's, on a fallback: PlanResult::search_expansions) are kept
+// beside it.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,9 +37,11 @@
 namespace harmex::plan {
 
 /// Defaults: 25 candidates of 32 x 24 rays (the 128 x 96 image sampled every 4th pixel,
-/// about 2 deg apart at 65 deg hfov, 0.17 m at 5 m: finer than a 0.2 m cell). On
-/// paper_room_51 (51^3 cells of 0.2 m, 5 m range) that was 0.41 M ray-cell visits per plan on
-/// average over a run, Table I's 51 x 10^6 planning ops over 130 scans (0.39 M a plan).
+/// about 2 deg apart at 65 deg hfov, 0.17 m at 5 m: finer than a 0.2 m cell), 19,200 rays a
+/// plan (on paper_room_51 their ray-cell visits were 0.41 M a plan on average over a run).
+/// Table I's 51 x 10^6 planning ops over 130 scans are 3.9 x 10^5 rays a plan: two poses of
+/// the paper's 512 x 384 pixels (configs/paper.yaml sets that: on paper_room 0.31 s a plan
+/// against the default's 8 ms).
 struct FrontierPlannerParams {
   int candidates = 25;           ///< N: poses hypothesised per plan
   int rays_w = 32;               ///< W: rays across the image
@@ -54,8 +59,8 @@ struct FrontierPlannerParams {
 /// What scoring one pose did.
 struct PoseScore {
   int frontier_cells = 0;            ///< distinct frontier cells seen
-  std::uint64_t rays = 0;            ///< rays cast
-  std::uint64_t cells_visited = 0;   ///< grid cells the rays visited (the planning ops)
+  std::uint64_t rays = 0;            ///< rays cast (the planning ops)
+  std::uint64_t cells_visited = 0;   ///< grid cells the rays visited
   std::vector<map::CellIndex> seen;  ///< the distinct frontier cells, in linear order
 };
 
@@ -83,6 +88,7 @@ class FrontierPlanner : public Planner {
     std::uint32_t current = 0;
     std::vector<std::size_t> seen;  ///< linear indices of the frontier cells seen
     std::uint64_t visited = 0;      ///< cells the last pose's rays visited
+    std::uint64_t rays = 0;         ///< rays the last pose cast
   };
   int score_impl(const map::DenseGrid& grid, const Eigen::Vector3d& position, double yaw_deg,
                  double pitch_deg, const std::vector<std::uint8_t>* frontier_mask, Scratch& scratch,

@@ -46,9 +46,16 @@ struct PlanResult {
   /// loop may then stop short of it and look at it (ExplorerParams::view_standoff_m). False
   /// where the path ends at a viewing pose the planner chose itself (frontier).
   bool ends_in_target = false;
-  std::uint64_t planning_ops = 0;  ///< solver voxel updates, or rays cast, plus expansions
-  int fallbacks = 0;               ///< streamline guard fallbacks (harmonic only)
-  int solves = 0;                  ///< field solves made (harmonic: 1 + tightened re-solves)
+  /// Table I's planning ops, in the paper's units: the harmonic planner's solver cell updates
+  /// (every free cell once per sweep, section VII-A), the frontier planner's rays cast to
+  /// score its N hypothesised poses (N * W * H; its A* is left out, as the paper leaves it
+  /// out: "the cost of A* is negligible"), the nearest-frontier planner's wavefront
+  /// expansions (the paper has no such planner; the search is all its planning).
+  std::uint64_t planning_ops = 0;
+  std::uint64_t planning_cell_steps = 0;  ///< cells the frontier's scoring rays visited
+  std::uint64_t search_expansions = 0;    ///< A* and wavefront expansions (frontier, nearest)
+  int fallbacks = 0;                      ///< streamline guard fallbacks (harmonic only)
+  int solves = 0;                         ///< field solves made (harmonic: 1 + tightened re-solves)
   int solve_iterations = 0;
   double solve_time_s = 0.0;  ///< the field solve (harmonic) or pose scoring (frontier)
   double plan_time_s = 0.0;   ///< path extraction (streamline, A*)
