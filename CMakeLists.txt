@@ -109,6 +109,7 @@ target_compile_definitions(harmex_cli PRIVATE
 target_link_libraries(harmex_cli PRIVATE harmex::harmex CLI11::CLI11 harmex_options)
 install(TARGETS harmex_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY worlds DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex)
+install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex)
 install(DIRECTORY scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex USE_SOURCE_PERMISSIONS)
 
 # --- Exported CMake package: find_package(harmex) ---------------------------------------

@@ -1,6 +1,6 @@
 // `harmex bench`: the paper's comparison (section VII-A, Table I) with one command. Runs
 // every world x planner x seed as its own `harmex explore` process (this binary, found via
-// /proc/self/exe), --jobs at a time, each with --config and the --set values given here,
+// /proc/self/exe), --jobs at a time, each with --preset, --config and the --set values given here,
 // then tabulates the run folders' metrics.json (harmex/io/bench_tables.hpp):
 //
 //   DIR/runs/<world>-<planner>-<seed>/   each run's folder (and <name>.log, its output)
@@ -189,6 +189,7 @@ void draw_report(const BenchOptions& o) {
 int run_bench(const BenchOptions& o) {
   check_planners(o.planners);
   o.explore.validate();
+  if (!o.explore.preset.empty()) (void)resolve_preset(o.explore.preset);  // exit 2 before runs
   const std::vector<WorldEntry> worlds = resolve_worlds(o);
   const int parallel =
       o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -253,6 +254,9 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, 1000000));
   sub->add_flag("--2d", opts->explore.mode_2d,
                 "Explore each world's start plane (passed to explore)");
+  sub->add_option("--preset", opts->explore.preset,
+                  "Named settings or a settings file, passed to each explore run as --preset "
+                  "(a name is checked before anything runs)");
   sub->add_option("--config", opts->explore.config,
                   "Explore settings file, passed to each explore run as --config FILE")
       ->check(CLI::ExistingFile);

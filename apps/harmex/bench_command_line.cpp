@@ -23,6 +23,10 @@ std::vector<std::string> explore_command_line(const std::string& exe, const Expl
     args.push_back(std::to_string(settings.max_scans));
   }
   if (settings.mode_2d) args.push_back("--2d");
+  if (!settings.preset.empty()) {
+    args.push_back("--preset");
+    args.push_back(settings.preset);
+  }
   if (!settings.config.empty()) {
     args.push_back("--config");
     args.push_back(settings.config);

@@ -12,6 +12,7 @@ namespace harmex::cli {
 struct ExploreSettings {
   int max_scans = 0;              ///< --max-scans; 0: explore's default
   bool mode_2d = false;           ///< --2d
+  std::string preset;             ///< --preset NAME or FILE, verbatim; empty: none
   std::string config;             ///< --config FILE, verbatim; empty: none
   std::vector<std::string> sets;  ///< one --set KEY=VALUE each, verbatim, in this order
 
@@ -29,7 +30,7 @@ struct ExploreRun {
 };
 
 /// argv of the run: exe explore --world ... --quiet, then --max-scans and --2d if set, then
-/// --config FILE and the --set values last, so they apply over everything before them.
+/// --preset, --config FILE and the --set values last, in the order explore applies them.
 std::vector<std::string> explore_command_line(const std::string& exe, const ExploreRun& run,
                                               const ExploreSettings& settings);
 

@@ -21,23 +21,36 @@ void add_config_command(CLI::App& app, int& exit_code);
 
 /// A command's run settings from the command line (io/config.hpp).
 struct SettingsOptions {
+  std::string preset;            ///< --preset NAME or FILE (resolve_preset)
   std::string config_file;       ///< --config FILE
   std::vector<std::string> set;  ///< --set KEY=VALUE, repeatable, in order
 };
 
-/// Adds --config FILE and --set KEY=VALUE to `cmd`.
+/// Adds --preset NAME, --config FILE and --set KEY=VALUE to `cmd`.
 void add_settings_options(CLI::App& cmd, SettingsOptions& o);
 
-/// Applies --config, then --set, onto `config` (which holds the defaults and the world's
-/// values). With `only_sections`, a --set key outside them is refused (a file's other
-/// sections are checked but left unused: one file can serve several commands). Throws
-/// io::ConfigError.
-void apply_settings_options(const SettingsOptions& o, io::RunConfig& config,
-                            const std::vector<std::string>& only_sections = {});
+/// Applies --preset, then --config, then --set, onto `config` (which holds the defaults and
+/// the world's values), so that each later layer overrides the earlier. With `only_sections`, a
+/// --set key outside them is refused (a file's other sections are checked but left unused: one file
+/// can serve several commands). Returns the keys the layers named, in order. Throws
+/// io::ConfigError, or InvalidArgument for an unknown preset.
+std::vector<std::string> apply_settings_options(const SettingsOptions& o, io::RunConfig& config,
+                                                const std::vector<std::string>& only_sections = {});
 
 /// Resolves a world argument: an existing file path, or the name of a shipped world
 /// (`office` -> <worlds dir>/office.yaml). Throws harmex::IoError if neither exists.
 std::string resolve_world(const std::string& name_or_path);
+
+/// Resolves a --preset argument: an existing settings file, or the name of a shipped preset
+/// (`paper` -> <configs dir>/paper.yaml). Throws InvalidArgument (exit 2), one line naming
+/// --preset and the shipped presets, if neither exists.
+std::string resolve_preset(const std::string& name_or_path);
+
+/// The folder of shipped presets (the source tree's configs/, or the installed copy).
+std::string configs_dir();
+
+/// The shipped presets' names (configs/*.yaml without the extension), sorted.
+std::vector<std::string> preset_names();
 
 /// The folder of shipped worlds (the source tree's worlds/, or the installed copy).
 std::string worlds_dir();

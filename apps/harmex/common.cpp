@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
@@ -27,6 +29,37 @@ std::string scripts_dir() {
                         fs::path(HARMEX_INSTALL_DATADIR) / "scripts");
 }
 
+std::string configs_dir() {
+  return first_existing(fs::path(HARMEX_SOURCE_DIR) / "configs",
+                        fs::path(HARMEX_INSTALL_DATADIR) / "configs");
+}
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(configs_dir(), ec)) {
+    if (entry.path().extension() == ".yaml" && entry.is_regular_file(ec)) {
+      names.push_back(entry.path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string resolve_preset(const std::string& name_or_path) {
+  std::error_code ec;
+  if (fs::is_regular_file(name_or_path, ec)) return name_or_path;
+  const fs::path shipped = fs::path(configs_dir()) / (name_or_path + ".yaml");
+  if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(shipped, ec)) {
+    return shipped.string();
+  }
+  std::string list;
+  for (const std::string& n : preset_names()) list += (list.empty() ? "" : ", ") + n;
+  throw InvalidArgument("--preset: '" + name_or_path +
+                        "' is neither a settings file nor a preset (the presets in " +
+                        configs_dir() + ": " + (list.empty() ? "none" : list) + ")");
+}
+
 std::string resolve_world(const std::string& name_or_path) {
   std::error_code ec;
   if (fs::is_regular_file(name_or_path, ec)) return name_or_path;
@@ -39,6 +72,9 @@ std::string resolve_world(const std::string& name_or_path) {
 }
 
 void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
+  cmd.add_option("--preset", o.preset,
+                 "Named settings (configs/NAME.yaml, e.g. paper) or a settings file; applied "
+                 "before --config and --set");
   cmd.add_option("--config", o.config_file,
                  "Settings file (YAML; `harmex config dump` prints every key)");
   cmd.add_option("--set", o.set, "Setting KEY=VALUE, e.g. explorer.scan_spacing_m=0.25; repeatable")
@@ -46,10 +82,17 @@ void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
-void apply_settings_options(const SettingsOptions& o, io::RunConfig& config,
-                            const std::vector<std::string>& only_sections) {
-  if (!o.config_file.empty()) io::apply_config_file(config, o.config_file);
-  io::apply_settings(config, o.set, "--set", only_sections);
+std::vector<std::string> apply_settings_options(const SettingsOptions& o, io::RunConfig& config,
+                                                const std::vector<std::string>& only_sections) {
+  // Each layer over the last: the preset, the file, then each --set.
+  std::vector<std::string> named;
+  const auto add = [&named](const std::vector<std::string>& keys) {
+    named.insert(named.end(), keys.begin(), keys.end());
+  };
+  if (!o.preset.empty()) add(io::apply_config_file(config, resolve_preset(o.preset)));
+  if (!o.config_file.empty()) add(io::apply_config_file(config, o.config_file));
+  add(io::apply_settings(config, o.set, "--set", only_sections));
+  return named;
 }
 
 }  // namespace harmex::cli

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -151,6 +152,12 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 
+std::vector<std::string> keys_of(const std::vector<Assignment>& list) {
+  std::vector<std::string> keys;
+  for (const Assignment& a : list) keys.push_back(a.key);
+  return keys;
+}
+
 bool in_sections(const std::string& key, const std::vector<std::string>& sections) {
   for (const std::string& s : sections) {
     if (key.compare(0, s.size() + 1, s + ".") == 0) return true;
@@ -197,15 +204,17 @@ void apply_world(RunConfig& config, const sim::WorldSpec& world) {
   config.explorer.mode_2d = world.mode_2d;
 }
 
-void apply_config_text(RunConfig& config, const std::string& yaml_text, const std::string& source) {
+std::vector<std::string> apply_config_text(RunConfig& config, const std::string& yaml_text,
+                                           const std::string& source) {
   const YAML::Node root = detail::load_yaml<ConfigError>(yaml_text, source);
   std::vector<Assignment> list;
   collect(root, "", source, list);
   apply_all(config, list, source);
+  return keys_of(list);
 }
 
-void apply_config_file(RunConfig& config, const std::string& path) {
-  apply_config_text(config, detail::read_text_file(path, "settings file"), path);
+std::vector<std::string> apply_config_file(RunConfig& config, const std::string& path) {
+  return apply_config_text(config, detail::read_text_file(path, "settings file"), path);
 }
 
 RunConfig load_config(const std::string& path) {
@@ -214,8 +223,10 @@ RunConfig load_config(const std::string& path) {
   return config;
 }
 
-void apply_settings(RunConfig& config, const std::vector<std::string>& key_values,
-                    const std::string& source, const std::vector<std::string>& only_sections) {
+std::vector<std::string> apply_settings(RunConfig& config,
+                                        const std::vector<std::string>& key_values,
+                                        const std::string& source,
+                                        const std::vector<std::string>& only_sections) {
   std::vector<Assignment> list;
   for (const std::string& kv : key_values) {
     const auto eq = kv.find('=');
@@ -233,6 +244,7 @@ void apply_settings(RunConfig& config, const std::vector<std::string>& key_value
     list.push_back({key, trim(kv.substr(eq + 1))});
   }
   apply_all(config, list, source);
+  return keys_of(list);
 }
 
 void apply_setting(RunConfig& config, const std::string& key_value, const std::string& source) {
@@ -253,7 +265,8 @@ std::vector<std::string> split_key(const std::string& key) {
 
 }  // namespace
 
-std::string dump_config(const RunConfig& config, WorldKeys world_keys) {
+std::string dump_config(const RunConfig& config, WorldKeys world_keys,
+                        const std::vector<std::string>& named) {
   std::ostringstream out;
   out << "# harmex run settings, for --config. Keys are RunConfig's member paths\n"
          "# (include/harmex/io/config.hpp); a file sets only the keys it names.\n";
@@ -276,7 +289,10 @@ std::string dump_config(const RunConfig& config, WorldKeys world_keys) {
       out << std::string(2 * i, ' ') << parts[i] << ":\n";
     }
     out << std::string(2 * parts.size(), ' ')
-        << (comment_world && is_world_key(s.key) && s.get(config) == s.get(defaults) ? "# " : "")
+        << (comment_world && is_world_key(s.key) && s.get(config) == s.get(defaults) &&
+                    std::find(named.begin(), named.end(), s.key) == named.end()
+                ? "# "
+                : "")
         << leaf << ": " << s.get(config);
     if (!s.choices.empty()) out << "  # " << s.choices;
     out << "\n";

@@ -35,17 +35,18 @@ TEST(BenchCommandLine, TheRunsOwnArgumentsOnly) {
   EXPECT_EQ(explore_command_line("/bin/harmex", kRun, ExploreSettings{}), expected);
 }
 
-TEST(BenchCommandLine, ConfigAndEverySetComeLastVerbatimAndInOrder) {
+TEST(BenchCommandLine, PresetConfigAndEverySetComeLastVerbatimAndInOrder) {
   ExploreSettings s;
   s.max_scans = 40;
   s.mode_2d = true;
+  s.preset = "paper";
   s.config = "rel/settings.yaml";
   s.sets = {"solver.omega=1.9", "camera.hfov_deg=90", "solver.omega=1.5", "note=a b=c"};
   // The run's own arguments (checked above), then the forwarded ones.
   std::vector<std::string> expected = explore_command_line("/bin/harmex", kRun, {});
-  for (const char* a :
-       {"--max-scans", "40", "--2d", "--config", "rel/settings.yaml", "--set", "solver.omega=1.9",
-        "--set", "camera.hfov_deg=90", "--set", "solver.omega=1.5", "--set", "note=a b=c"}) {
+  for (const char* a : {"--max-scans", "40", "--2d", "--preset", "paper", "--config",
+                        "rel/settings.yaml", "--set", "solver.omega=1.9", "--set",
+                        "camera.hfov_deg=90", "--set", "solver.omega=1.5", "--set", "note=a b=c"}) {
     expected.push_back(a);
   }
   EXPECT_EQ(explore_command_line("/bin/harmex", kRun, s), expected);
@@ -128,10 +129,11 @@ TEST(ProcessPool, RunsAtMostTheGivenNumberAtATime) {
 
 const std::string kTinyWorld = std::string(HARMEX_SOURCE_DIR) + "/tests/data/tiny_room.yaml";
 
-TEST(CliBench, BadSetOrConfigExitsTwoWithOneLineBeforeAnythingRuns) {
+TEST(CliBench, BadSetConfigOrPresetExitsTwoWithOneLineBeforeAnythingRuns) {
   const fs::path dir = temp_dir("bench_cli_bad");
   const std::vector<std::string> bad = {"--set omega", "--set =1",
-                                        "--config " + (dir / "none.yaml").string(), "--set"};
+                                        "--config " + (dir / "none.yaml").string(), "--set",
+                                        "--preset no_such_preset"};
   for (const std::string& args : bad) {
     const CliRun r =
         harmex("bench --worlds " + kTinyWorld + " --out " + (dir / "b").string() + " " + args);

@@ -130,4 +130,66 @@ TEST_F(ConfigCli, BadKeysAndValuesExitTwoWithOneLineNamingTheKey) {
   EXPECT_FALSE(fs::exists(dir_ / "bad"));  // refused before the run started
 }
 
+// --preset NAME is configs/NAME.yaml; it applies before --config and --set.
+TEST_F(ConfigCli, PresetIsTheShippedFileAndLayersUnderConfigAndSet) {
+  const CliRun named = harmex("config dump --preset paper");
+  ASSERT_EQ(named.exit_code, 0) << named.output;
+  for (const char* line : {"\n  width: 512\n", "\n  height: 384\n", "\n      type: gauss-seidel",
+                           "\n  look_at_target: false\n", "\n  plan_on_course: true\n"}) {
+    EXPECT_NE(named.output.find(line), std::string::npos) << line << " in\n" << named.output;
+  }
+  // A world key the preset names is set for every world even at its default (0.5 m is
+  // ExplorerParams' default spacing): not left as a comment to each world's own.
+  EXPECT_NE(named.output.find("\n  scan_spacing_m: 0.5\n"), std::string::npos) << named.output;
+  EXPECT_NE(named.output.find("\n  hfov_deg: 65\n"), std::string::npos) << named.output;
+  // The same as the file's path.
+  const std::string path = std::string(HARMEX_SOURCE_DIR) + "/configs/paper.yaml";
+  EXPECT_EQ(harmex("config dump --preset " + path).output, named.output);
+  // --config over the preset, --set over both.
+  const std::string file = write("wide.yaml", "camera:\n  width: 300\n");
+  const CliRun over = harmex("config dump --preset paper --config " + file);
+  EXPECT_NE(over.output.find("\n  width: 300\n"), std::string::npos) << over.output;
+  EXPECT_NE(over.output.find("\n  height: 384\n"), std::string::npos) << over.output;
+  const CliRun set =
+      harmex("config dump --preset paper --config " + file + " --set camera.width=256");
+  EXPECT_NE(set.output.find("\n  width: 256\n"), std::string::npos) << set.output;
+}
+
+// A preset run integrates one ray per pixel of the preset's 512 x 384 camera (the tiny room
+// is closed: every pixel hits), and its run folder keeps the preset's settings.
+TEST_F(ConfigCli, APresetRunCountsOneIntegrationOpPerPixel) {
+  const nlohmann::json m = explore("paper", "--preset paper");
+  ASSERT_FALSE(m.empty());
+  EXPECT_EQ(m["scans"], 15);
+  EXPECT_EQ(m["integration_ops"], 15 * 512 * 384);
+  EXPECT_GT(m["integration_cell_steps"].get<double>(), m["integration_traced_rays"].get<double>());
+  std::ifstream in(dir_ / "paper" / "config.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("tracer: gradient"), std::string::npos) << text.str();
+}
+
+TEST_F(ConfigCli, AnUnknownPresetOrAPresetWithAnUnknownKeyExitsTwoNamingIt) {
+  const std::string out = " --quiet --out " + (dir_ / "bad").string();
+  const CliRun unknown = harmex("explore --preset no_such_preset" + out);
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_EQ(count_lines(unknown.output), 1) << unknown.output;
+  // Names the flag, the name, and the presets there are.
+  for (const char* s : {"--preset", "no_such_preset", "paper"}) {
+    EXPECT_NE(unknown.output.find(s), std::string::npos) << s << " in " << unknown.output;
+  }
+  // A preset file is checked as --config files (and worlds) are: an unknown key is refused,
+  // naming the file and the key.
+  const std::string typo = write("typo_preset.yaml", "explorer:\n  scan_spacin_m: 0.5\n");
+  for (const std::string& cmd : {"explore --preset " + typo + out, "config dump --preset " + typo,
+                                 "field --map x.bt --sensor 1 1 1 --preset " + typo}) {
+    const CliRun r = harmex(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << cmd << ": " << r.output;
+    EXPECT_NE(r.output.find(typo + ": explorer.scan_spacin_m: unknown key"), std::string::npos)
+        << cmd << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));  // refused before the run started
+}
+
 }  // namespace

@@ -181,6 +181,64 @@ TEST(RunConfig, LayersApplyInOrderAndAFileSetsOnlyWhatItNames) {
   EXPECT_TRUE(w.explorer.mode_2d);
 }
 
+TEST(RunConfig, ApplyingReturnsTheKeysNamedAndTheDumpSetsThoseOfTheWorld) {
+  RunConfig c;
+  const std::vector<std::string> from_file = apply_config_text(
+      c, "explorer: {scan_spacing_m: 0.5, max_scans: 9}\ncamera: {width: 64}\n", "f.yaml");
+  EXPECT_EQ(from_file, (std::vector<std::string>{"explorer.scan_spacing_m", "explorer.max_scans",
+                                                 "camera.width"}));
+  EXPECT_EQ(apply_settings(c, {"camera.height=48", "explorer.max_scans=8"}, "--set"),
+            (std::vector<std::string>{"camera.height", "explorer.max_scans"}));
+  // scan_spacing_m is at its default: a comment unless named.
+  ASSERT_EQ(c.explorer.scan_spacing_m, RunConfig{}.explorer.scan_spacing_m);
+  EXPECT_NE(dump_config(c, WorldKeys::kDefaultsAsComments).find("# scan_spacing_m: 0.5\n"),
+            std::string::npos);
+  const std::string named = dump_config(c, WorldKeys::kDefaultsAsComments, from_file);
+  EXPECT_EQ(named.find("# scan_spacing_m"), std::string::npos) << named;
+  EXPECT_NE(named.find("  scan_spacing_m: 0.5\n"), std::string::npos) << named;
+  EXPECT_NE(named.find("# hfov_deg: 65\n"), std::string::npos) << named;  // not named
+}
+
+// configs/paper.yaml, the `--preset paper` settings: it loads, and sets what the paper says.
+TEST(PaperPreset, LoadsAndSetsThePapersConfiguration) {
+  const std::string path = std::string(HARMEX_SOURCE_DIR) + "/configs/paper.yaml";
+  const RunConfig c = load_config(path);
+  EXPECT_NO_THROW(c.validate());
+  EXPECT_EQ(c.camera.width, 512);  // VII-B
+  EXPECT_EQ(c.camera.height, 384);
+  EXPECT_EQ(c.camera.hfov_deg, 65.0);
+  EXPECT_EQ(c.explorer.scan_spacing_m, 0.5);
+  EXPECT_FALSE(c.explorer.look_at_target);
+  EXPECT_TRUE(c.explorer.plan_on_course);
+  EXPECT_EQ(c.explorer.view_standoff_m, 0.0);
+  const field::SolverParams& s = c.planners.harmonic.solver;
+  EXPECT_EQ(s.type, field::SolverType::kGaussSeidel);                       // IV-C
+  EXPECT_EQ(s.effective_stop_rule(), field::StopRule::kMaxRelativeChange);  // Eq. (10)
+  EXPECT_EQ(s.max_relative_change, 1e-4);
+  EXPECT_EQ(s.neumann, field::NeumannForm::kMirror);  // Eq. (9)
+  EXPECT_EQ(c.planners.harmonic.streamline.tracer, plan::StreamlineTracer::kGradient);
+  // Every setting says where it comes from: a comment on its line or just above it.
+  std::ifstream in(path);
+  const auto is_comment = [](const std::string& l) {
+    const auto first = l.find_first_not_of(' ');
+    return first != std::string::npos && l[first] == '#';
+  };
+  std::string line, previous;
+  int settings = 0;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    const auto value = colon == std::string::npos ? colon : line.find_first_not_of(' ', colon + 1);
+    // A leaf: "key: value", not a section ("key:") nor a comment.
+    if (!is_comment(line) && value != std::string::npos && line[value] != '#') {
+      ++settings;
+      EXPECT_TRUE(line.find('#') != std::string::npos || is_comment(previous))
+          << "no comment on: " << line;
+    }
+    previous = line;
+  }
+  EXPECT_GT(settings, 10);
+}
+
 TEST(RunConfig, ValidationRunsAfterTheLastSettingOfABatch) {
   // min above the old max is valid once max moves too.
   RunConfig c;

@@ -60,23 +60,28 @@ std::vector<std::string> config_keys();
 /// that leaves them out carries the defaults, so this sets what the world sets).
 void apply_world(RunConfig& config, const sim::WorldSpec& world);
 
-/// Reads a settings file onto `config` (keys it does not name keep their values). Throws
-/// IoError (cannot read) or ConfigError ("<path>: <key>: ..."); `config` is unchanged then.
-void apply_config_file(RunConfig& config, const std::string& path);
+/// Reads a settings file onto `config` (keys it does not name keep their values) and returns
+/// the keys it named, in file order. Throws IoError (cannot read) or ConfigError ("<path>:
+/// <key>: ..."); `config` is unchanged then.
+std::vector<std::string> apply_config_file(RunConfig& config, const std::string& path);
 
 /// The defaults with a settings file applied.
 RunConfig load_config(const std::string& path);
 
 /// The same from YAML text; `source` names it in messages.
-void apply_config_text(RunConfig& config, const std::string& yaml_text, const std::string& source);
+std::vector<std::string> apply_config_text(RunConfig& config, const std::string& yaml_text,
+                                           const std::string& source);
 
 /// Applies "key=value" settings in order and validates once after the last (so that a pair
 /// such as min_pitch_deg and max_pitch_deg can move together). With `only_sections`
 /// non-empty, a known key outside those sections (key prefixes such as
 /// "planners.harmonic.solver") is refused as not used by the command. Throws ConfigError
-/// naming `source`, the key and what was expected; `config` is unchanged then.
-void apply_settings(RunConfig& config, const std::vector<std::string>& key_values,
-                    const std::string& source, const std::vector<std::string>& only_sections = {});
+/// naming `source`, the key and what was expected; `config` is unchanged then. Returns the
+/// keys set, in order.
+std::vector<std::string> apply_settings(RunConfig& config,
+                                        const std::vector<std::string>& key_values,
+                                        const std::string& source,
+                                        const std::vector<std::string>& only_sections = {});
 
 /// One "key=value" setting (apply_settings with one entry).
 void apply_setting(RunConfig& config, const std::string& key_value, const std::string& source);
@@ -94,8 +99,11 @@ enum class WorldKeys {
 };
 
 /// Every key and its value as a settings file, which apply_config_text reads back to an
-/// equal config; enum keys carry their choices as a comment.
-std::string dump_config(const RunConfig& config, WorldKeys world_keys = WorldKeys::kSet);
+/// equal config; enum keys carry their choices as a comment. With kDefaultsAsComments, a
+/// world key in `named` (one a preset, file or --set named, as the apply functions return
+/// them) is written as a setting even at its default: the settings set it for every world.
+std::string dump_config(const RunConfig& config, WorldKeys world_keys = WorldKeys::kSet,
+                        const std::vector<std::string>& named = {});
 
 /// Writes dump_config(config) to `path`. Throws IoError naming the file.
 void save_config(const std::string& path, const RunConfig& config);
