@@ -111,6 +111,7 @@ install(TARGETS harmex_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY worlds DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex)
 # geb079.yaml reads ../data/octomap/geb079.bt
 install(DIRECTORY data/octomap DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex/data)
+install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex)
 install(DIRECTORY scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex USE_SOURCE_PERMISSIONS)
 
 # --- Exported CMake package: find_package(harmex) ---------------------------------------

@@ -64,11 +64,11 @@ BenchTableSpec spec_of(const std::string& world, bool mode_2d, int seeds) {
 
 const std::string kPreamble =
     "# harmex bench\n\n"
-    "Each cell: mean ± sample std dev [min, max] over the seeds that ran. Explored: 100 x the "
-    "fraction of runs that ended `complete` (no reachable frontier left). Ops as in the paper's "
-    "Table I: integration ops are the cells the beams step through; planning ops are solver "
-    "voxel updates (harmonic) or ray-cell visits plus A* expansions (frontier, "
-    "nearest-frontier).\n";
+    "Each cell: mean ± sample std dev [min, max] over the runs that ran (every start and "
+    "seed). Explored: 100 x the fraction of runs that ended `complete` (no reachable "
+    "frontier left). Ops in the paper's Table I units: integration ops are the rays cast "
+    "(one per valid pixel); planning ops are solver cell updates (harmonic), rays cast "
+    "scoring poses (frontier) or wavefront expansions (nearest-frontier).\n";
 
 TEST(BenchStats, KnownNumbers) {
   // 2 4 4 4 5 5 7 9: mean 5, squares about it sum to 32, sample variance 32 / 7.
