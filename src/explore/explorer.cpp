@@ -11,6 +11,7 @@
 #include "harmex/explore/planning_grid.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/path_utils.hpp"
+#include "scan_recorder.hpp"
 
 namespace harmex::explore {
 
@@ -172,7 +173,8 @@ class Run {
   GiveUpPolicy give_up_;
   std::optional<Course> course_;
   TraceRow row_;
-  double grid_time_s_ = 0.0;  ///< this scan's Boundaries
+  double grid_time_s_ = 0.0;              ///< this scan's Boundaries
+  std::optional<ScanRecorder> recorder_;  ///< ExplorerParams::record_scans
 };
 
 Run::Run(const ExplorerParams& params, DepthSource& sensor, plan::Planner& planner,
@@ -187,6 +189,9 @@ Run::Run(const ExplorerParams& params, DepthSource& sensor, plan::Planner& plann
       max_range_m_(sensor.max_range_m()),
       give_up_(params.max_arrivals_per_target, params.give_up_radius_m) {
   r_.map = map::OccupancyMap(params_.map);
+  if (params_.record_scans) {
+    recorder_.emplace(r_.map, params_.bounds, intrinsics_, max_range_m_, r_.recording);
+  }
   if (params_.mode_2d) plane_z_ = start_position.z();
   poses_.position = start_position;
   poses_.yaw_deg = start_yaw_deg;
@@ -228,10 +233,15 @@ map::DenseGrid Run::boundaries() {
     grid = planning_grid(r_.map, params_, here_, give_up_.walled_off());
   }
   give_up_.apply(grid);
-  r_.frontier_cells_left = map::frontier_cells(grid).size();
+  const std::vector<map::CellIndex> frontier = map::frontier_cells(grid);
+  r_.frontier_cells_left = frontier.size();
   r_.unreachable_frontier_cells = give_up_.given_up_cells();
   grid_time_s_ = seconds_since(t0);
   r_.time_s.grid += grid_time_s_;
+  // The scan's pose is the path's last (the start, or where the last move ended).
+  if (recorder_) {
+    recorder_->record(r_.scans, r_.path.size() - 1, r_.map, grid, frontier, r_.recording);
+  }
   return grid;
 }
 

@@ -241,6 +241,7 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(explorer.relocate_radius_m),
       HARMEX_KEY(explorer.plan_on_course),
       HARMEX_KEY(explorer.snapshot_every),
+      HARMEX_KEY(explorer.record_scans),
       HARMEX_KEY(explorer.map.prob_hit),
       HARMEX_KEY(explorer.map.prob_miss),
       HARMEX_KEY(explorer.map.clamp_min),

@@ -14,6 +14,7 @@
 #include "harmex/core/camera.hpp"
 #include "harmex/explore/depth_source.hpp"
 #include "harmex/explore/explorer_params.hpp"
+#include "harmex/explore/scan_record.hpp"
 #include "harmex/map/dense_grid.hpp"
 #include "harmex/map/occupancy_map.hpp"
 #include "harmex/plan/planner.hpp"
@@ -111,6 +112,9 @@ struct ExplorationResult {
   std::vector<PathPose> path;
   std::vector<TraceRow> trace;
   std::vector<Snapshot> snapshots;
+  /// What each scan changed, to replay the run (ExplorerParams::record_scans; empty scans
+  /// when off).
+  ScanRecording recording;
   map::OccupancyMap map;
 };
 

@@ -49,6 +49,15 @@ struct ExplorerParams {
   /// Keep a field snapshot at scans 1, K + 1, 2K + 1, ... that plan (0: none); a scan on a
   /// kept course solves no field, so it has none (see plan_on_course).
   int snapshot_every = 0;
+  /// Keep, per scan, the cells that turned occupied or stopped being occupied and the
+  /// frontier cells that appeared or went (ExplorationResult::recording, the run folder's
+  /// scans.bin that `harmex view` replays). Changes no result: it reads the map (OctoMap's
+  /// change detection lists the leaves each scan changed) and the planning grid's frontier.
+  /// Cost, measured: recording took 0.13 s of a 59 s run on paper_room_51 (762 scans) and
+  /// 0.10 s of 47 s on geb079 (1792 scans), under 0.3 %, plus a hash-map entry per changed
+  /// leaf inside Integrate (on and off runs differ by less than their noise); 12 bytes of
+  /// memory per changed cell; scans.bin 13 kB (paper_room), 123 kB and 130 kB.
+  bool record_scans = true;
   void validate() const;
 };
 
