@@ -11,6 +11,7 @@
 
 #include "harmex/core/error.hpp"
 #include "harmex/io/metrics_keys.hpp"
+#include "harmex/io/scans_file.hpp"
 
 namespace harmex::io {
 
@@ -185,8 +186,16 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
     for (const auto& c : centers) out << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
     check_written(out, p);
   }
-  // A reused run folder must not keep an earlier run's field snapshots, nor the field_KKK.png
-  // drawn from them: the report would plot them as this run's.
+  // A reused run folder must not keep an earlier run's scans.bin (a run that recorded none)
+  // nor the view page drawn from it.
+  if (!r.recording.scans.empty()) {
+    write_scans_file((dir / "scans.bin").string(), r);
+  } else {
+    fs::remove(dir / "scans.bin", ec);
+  }
+  fs::remove(dir / "view.html", ec);
+  // Nor an earlier run's field snapshots, nor the field_KKK.png drawn from them: the report
+  // would plot them as this run's.
   const fs::path snaps = dir / "snapshots";
   fs::remove_all(snaps, ec);
   if (ec) throw IoError(snaps.string() + ": cannot remove the old snapshots: " + ec.message());

@@ -1,5 +1,6 @@
-// The files of one exploration run: metrics.json, path.csv, trace.csv, map.bt, cloud.ply
-// and, if kept, the field snapshots under snapshots/ that scripts/plot_run.py draws.
+// The files of one exploration run: metrics.json, path.csv, trace.csv, map.bt, cloud.ply,
+// scans.bin (what each scan changed, for `harmex view`; io/scans_file.hpp) and, if kept,
+// the field snapshots under snapshots/ that scripts/plot_run.py draws.
 #pragma once
 
 #include <Eigen/Geometry>
