@@ -90,6 +90,34 @@ harmex_module(explore DEPS harmex_plan harmex_map)
 harmex_module(sources DEPS harmex_explore harmex_sim harmex_sense)
 harmex_module(io DEPS harmex_sources yaml-cpp nlohmann_json::nlohmann_json)
 
+# The run view's page (harmex view) inlines three.js and OrbitControls from Debian's
+# libjs-three (r111) and its own template and script; all are built into harmex_io.
+find_file(HARMEX_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH
+          DOC "three.js r111, minified (Debian: libjs-three)")
+find_file(HARMEX_ORBIT_CONTROLS_JS OrbitControls.js
+          PATHS /usr/share/javascript/three/examples/js/controls NO_DEFAULT_PATH
+          DOC "three.js's OrbitControls, the non-module build (Debian: libjs-three)")
+if(NOT HARMEX_THREE_JS OR NOT HARMEX_ORBIT_CONTROLS_JS)
+  message(FATAL_ERROR "three.js not found: install Debian's libjs-three (scripts/install-deps), "
+                      "or set HARMEX_THREE_JS and HARMEX_ORBIT_CONTROLS_JS")
+endif()
+set(_view_assets three_js=${HARMEX_THREE_JS} orbit_controls_js=${HARMEX_ORBIT_CONTROLS_JS}
+                 view_page_html=${PROJECT_SOURCE_DIR}/src/io/view/view_page.html
+                 viewer_js=${PROJECT_SOURCE_DIR}/src/io/view/viewer.js)
+set(_view_asset_files ${HARMEX_THREE_JS} ${HARMEX_ORBIT_CONTROLS_JS}
+                      ${PROJECT_SOURCE_DIR}/src/io/view/view_page.html
+                      ${PROJECT_SOURCE_DIR}/src/io/view/viewer.js)
+set(_view_assets_cpp ${PROJECT_BINARY_DIR}/generated/view_assets.cpp)
+add_custom_command(
+  OUTPUT ${_view_assets_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${_view_assets_cpp} -DHEADER=io/view_assets.hpp
+          -DNAMESPACE=harmex::io::detail "-DASSETS=${_view_assets}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${_view_asset_files} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  COMMENT "Embedding the run view's page assets"
+  VERBATIM)
+target_sources(harmex_io PRIVATE ${_view_assets_cpp})
+
 add_library(harmex INTERFACE)
 add_library(harmex::harmex ALIAS harmex)
 target_link_libraries(harmex INTERFACE harmex_core harmex_map harmex_field harmex_plan
