@@ -251,6 +251,7 @@ void emit_jobs(const std::vector<BenchJob>& jobs, const BenchOptions& o) {
 }  // namespace
 
 void draw_bench_report(const std::string& bench_dir) {
+  write_bench_views(bench_dir);
   std::error_code ec;
   const fs::path script = fs::path(scripts_dir()) / "plot_bench.py";
   if (!fs::exists(script, ec)) {

@@ -18,6 +18,12 @@ void add_bench_command(CLI::App& app, int& exit_code);
 void add_stereo_command(CLI::App& app, int& exit_code);
 void add_vo_command(CLI::App& app, int& exit_code);
 void add_config_command(CLI::App& app, int& exit_code);
+void add_view_command(CLI::App& app, int& exit_code);
+
+/// The bench report's 3D pages: per world, BENCH/view_<world>.html with the first run folder
+/// (in name order) of each planner overlaid. A page that cannot be written is a message on
+/// stderr, not an error.
+void write_bench_views(const std::string& bench_dir);
 
 /// A command's run settings from the command line (io/config.hpp).
 struct SettingsOptions {

@@ -15,6 +15,7 @@
 #include "harmex/explore/explorer.hpp"
 #include "harmex/io/config.hpp"
 #include "harmex/io/run_folder.hpp"
+#include "harmex/io/view_page.hpp"
 #include "harmex/io/world_file.hpp"
 #include "harmex/plan/make_planner.hpp"
 #include "harmex/sim/depth_camera.hpp"
@@ -276,6 +277,7 @@ int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
     if (!std::filesystem::exists(script)) throw IoError(script + ": plot script not found");
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "'";
     if (std::system(cmd.c_str()) != 0) throw Error("report: '" + cmd + "' failed");
+    if (!result.recording.scans.empty()) io::write_view_page(out + "/view.html", {out});
   }
   return 0;
 }
