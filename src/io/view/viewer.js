@@ -274,9 +274,11 @@
     scene.add(run.trail);
     const current = new THREE.BufferGeometry();
     current.setAttribute('position', new THREE.BufferAttribute(new Float32Array(16 * 3), 3));
-    run.current = new THREE.LineSegments(
-        current, new THREE.LineBasicMaterial({color: colour(CAMERA_COLOUR)}));
+    // The current camera is seen through walls: it is where the run is.
+    run.current = new THREE.LineSegments(current, new THREE.LineBasicMaterial(
+        {color: colour(CAMERA_COLOUR), depthTest: false, depthWrite: false, transparent: true}));
     run.current.frustumCulled = false;
+    run.current.renderOrder = 2;
     scene.add(run.current);
   }
 
