@@ -67,3 +67,12 @@ add_test(NAME plot_scripts_selftest
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plots/selftest_plots.py
                  $<TARGET_FILE:harmex_cli> ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(plot_scripts_selftest PROPERTIES TIMEOUT 300 LABELS slow)
+
+# The run view (`harmex view`) in a real browser: headless Chromium (Debian's chromium,
+# SwiftShader's WebGL) driven over the DevTools protocol on real runs of tiny_room: no console
+# error, a canvas that is drawn, #scan=K, both paths of an overlay; then the size and load
+# time of paper_room's page, printed. python3's standard library only.
+add_test(NAME view_browser_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view/view_browser_test.py
+                 $<TARGET_FILE:harmex_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(view_browser_test PROPERTIES TIMEOUT 600 LABELS slow)
