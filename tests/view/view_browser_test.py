@@ -355,8 +355,9 @@ def main(harmex, source_dir, keep):
                  os.path.getsize(os.path.join(paper, "scans.bin")) / 1e3, seconds))
     finally:
         browser.close()
-    print("files in", work)
-    if not keep and not c.failures:
+    if keep or c.failures:
+        print("files in", work)
+    else:
         shutil.rmtree(work, ignore_errors=True)
     if c.failures:
         print("%d check(s) failed" % len(c.failures))
