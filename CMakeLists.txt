@@ -37,6 +37,17 @@ if(TARGET octomap AND NOT TARGET harmex_octomap)
   install(TARGETS harmex_octomap EXPORT harmexTargets)
 endif()
 
+# COIN-OR Cbc and Clp (the offline oracle's set cover), by pkg-config: an interface target
+# like harmex_octomap's, so that the exported package needs no finder of its own.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED cbc)
+if(NOT TARGET harmex_cbc)
+  add_library(harmex_cbc INTERFACE)
+  target_include_directories(harmex_cbc SYSTEM INTERFACE ${CBC_INCLUDE_DIRS})
+  target_link_libraries(harmex_cbc INTERFACE ${CBC_LINK_LIBRARIES})
+  install(TARGETS harmex_cbc EXPORT harmexTargets)
+endif()
+
 # --- Common flags ----------------------------------------------------------------------
 add_library(harmex_options INTERFACE)
 target_compile_options(harmex_options INTERFACE $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>)
@@ -54,7 +65,7 @@ install(TARGETS harmex_options EXPORT harmexTargets)
 # --- The library: one static library per stage of the loop; the arrows point one way ----
 # core <- map <- field <- plan (streamline, A*, the planners) <- explore (the loop);
 # core <- sim, core <- sense;  sources (depth from sim and sense) above explore;  io and the
-# CLI on top.
+# CLI on top;  oracle (the offline bound on a known world) uses sim and plan's grid moves.
 function(harmex_module name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB _sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -89,12 +100,13 @@ harmex_module(sense DEPS harmex_core opencv_core opencv_imgproc opencv_imgcodecs
 harmex_module(explore DEPS harmex_plan harmex_map)
 harmex_module(sources DEPS harmex_explore harmex_sim harmex_sense)
 harmex_module(io DEPS harmex_sources yaml-cpp nlohmann_json::nlohmann_json)
+harmex_module(oracle DEPS harmex_sim harmex_plan harmex_cbc)
 
 add_library(harmex INTERFACE)
 add_library(harmex::harmex ALIAS harmex)
 target_link_libraries(harmex INTERFACE harmex_core harmex_map harmex_field harmex_plan
                                        harmex_sim harmex_sense harmex_explore harmex_sources
-                                       harmex_io)
+                                       harmex_io harmex_oracle)
 install(TARGETS harmex EXPORT harmexTargets)
 install(DIRECTORY include/harmex DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

@@ -1,0 +1,84 @@
+// The offline oracle's choice of views: the fewest views that together see a required share
+// of the surface, a minimum set cover solved as an integer programme by COIN-OR Cbc, its LP
+// relaxation by Clp (design/exploration-planners.md, "An offline oracle for a known world").
+//
+//   minimise  sum_v x_v
+//   subject to  sum_{v sees c} x_v >= 1        for every target cell c   (coverage_fraction 1)
+//   or          sum_{v sees c} x_v >= y_c,  sum_c y_c >= required        (a partial cover)
+//   x_v, y_c in {0, 1}.
+//
+// Before the solve, exact reductions: a view whose cells another view also sees (a subset,
+// or the same set at a higher index) is dropped, since swapping it for that view keeps any
+// cover a cover with no more views; cells seen by exactly the same views become one row (a
+// partial cover weighs its y by the cell count); in a plain cover, a row whose views include
+// all the views of another row is dropped (covering that one covers it). The greedy cover
+// (most new cells first, ties to the lower index) is kept where Cbc, stopped by the time
+// limit, has nothing better. The LP relaxation's optimum is a lower bound on the number of
+// views of any cover; the branch and cut's best bound, where it stops early, may be a
+// tighter one.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace harmex::oracle {
+
+struct CoverParams {
+  /// Cover at least this share of all the cells to cover (those already covered count),
+  /// in (0, 1].
+  double coverage_fraction = 1.0;
+  /// The budget for the LP relaxation and the branch and cut together, in CPU seconds (Clp's
+  /// and Cbc's own clock), > 0. A solve it stops reports its gap; only a solve that finishes
+  /// within it is the same everywhere (Cbc runs one thread).
+  double time_limit_s = 60.0;
+  /// Drop dominated views before the solve (exact: the optimum is unchanged).
+  bool prune_dominated = true;
+  /// Throws InvalidArgument naming the field ("cover.coverage_fraction: ...").
+  void validate() const;
+};
+
+enum class CoverStatus {
+  kOptimal,         ///< the chosen views are proven fewest
+  kTimeLimit,       ///< stopped by the time limit: a cover, `gap` from the best bound
+  kNothingToCover,  ///< what is already covered meets the fraction: no view needed
+  kInfeasible,      ///< the sets cannot cover the required number of cells
+};
+
+/// "optimal", "time_limit", "nothing_to_cover", "infeasible".
+const char* to_string(CoverStatus s);
+
+struct CoverResult {
+  CoverStatus status = CoverStatus::kInfeasible;
+  std::vector<std::size_t> chosen;  ///< indices into the sets, ascending
+  std::size_t required = 0;         ///< cells the chosen sets had to cover
+  std::size_t covered = 0;          ///< cells they cover
+  /// The LP relaxation's optimum: no cover has fewer views (NaN if the LP did not finish).
+  double lp_bound = std::numeric_limits<double>::quiet_NaN();
+  /// The best proven lower bound on the number of views (an integer; >= ceil(lp_bound)).
+  double lower_bound = std::numeric_limits<double>::quiet_NaN();
+  /// (views - lower_bound) / views: 0 when optimal.
+  double gap = std::numeric_limits<double>::quiet_NaN();
+  std::size_t greedy_views = 0;  ///< the greedy cover's size (kept if Cbc finds no smaller)
+  std::size_t columns = 0;       ///< views left after dropping dominated ones
+  std::size_t rows = 0;          ///< groups of cells seen by the same views
+  std::size_t nonzeros = 0;      ///< matrix entries of the programme solved
+  double time_s = 0.0;
+  std::string message;  ///< what the solver said, in words
+};
+
+/// The fewest of `sets` (each the ascending ids, below num_elements, of the cells it covers)
+/// that cover at least ceil(coverage_fraction * (num_elements + precovered)) - precovered of
+/// the num_elements cells, `precovered` other cells being covered already. Throws
+/// InvalidArgument for an id out of range or a set not strictly ascending.
+CoverResult solve_cover(const std::vector<std::vector<std::uint32_t>>& sets,
+                        std::size_t num_elements, std::size_t precovered,
+                        const CoverParams& params);
+
+/// The greedy cover of the same problem (no reductions, no solver), ascending.
+std::vector<std::size_t> greedy_cover(const std::vector<std::vector<std::uint32_t>>& sets,
+                                      std::size_t num_elements, std::size_t required);
+
+}  // namespace harmex::oracle
