@@ -18,6 +18,7 @@ void add_bench_command(CLI::App& app, int& exit_code);
 void add_stereo_command(CLI::App& app, int& exit_code);
 void add_vo_command(CLI::App& app, int& exit_code);
 void add_config_command(CLI::App& app, int& exit_code);
+void add_oracle_command(CLI::App& app, int& exit_code);
 
 /// A command's run settings from the command line (io/config.hpp).
 struct SettingsOptions {

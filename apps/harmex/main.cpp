@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   harmex::cli::add_world_command(app, exit_code);
   harmex::cli::add_vo_command(app, exit_code);
   harmex::cli::add_config_command(app, exit_code);
+  harmex::cli::add_oracle_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
