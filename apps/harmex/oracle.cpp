@@ -119,8 +119,11 @@ Json oracle_json(const std::string& world_file, const sim::WorldSpec& spec,
   j["lp_bound_views"] = number_or_null(r.cover.lp_bound);
   j["lower_bound_views"] = number_or_null(r.cover.lower_bound);
   j["greedy_views"] = r.cover.greedy_views;
+  j["rounding_views"] = r.cover.rounding_views;
   j["ilp_status"] = oracle::to_string(r.cover.status);
   j["ilp_gap"] = number_or_null(r.cover.gap);
+  j["lp_columns"] = r.cover.lp_columns;
+  j["ilp_columns"] = r.cover.ilp_columns;
   j["ilp_rows"] = r.cover.rows;
   j["ilp_nonzeros"] = r.cover.nonzeros;
   j["ilp_message"] = r.cover.message;
@@ -174,7 +177,9 @@ void print_summary(std::ostream& out, const sim::WorldSpec& spec, const sim::Sta
       << p.cover.coverage_fraction * 100.0 << " %)\n";
   out << "             ILP " << oracle::to_string(c.status) << ", LP bound " << c.lp_bound
       << " views, proven >= " << c.lower_bound << ", gap " << c.gap * 100.0 << " %, greedy "
-      << c.greedy_views << " (" << c.rows << " rows, " << c.nonzeros << " nonzeros)\n";
+      << c.greedy_views << ", LP rounding " << c.rounding_views << "\n"
+      << "             " << c.message << "; " << c.rows << " rows, the LP's last master "
+      << c.lp_columns << " columns, the ILP " << c.ilp_columns << " columns\n";
   out << "tour         " << r.tour_length_m << " m (nearest neighbour "
       << r.nearest_neighbour_length_m << " m); lower bound " << r.tour_lower_bound_m
       << " m (spanning tree over the start and the views' cells)\n";
@@ -240,6 +245,9 @@ void add_oracle_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--time-limit", o->params.cover.time_limit_s,
                   "The set cover's time limit (CPU s); a stopped solve reports its gap")
+      ->capture_default_str();
+  cmd->add_option("--max-ilp-columns", o->params.cover.max_ilp_columns,
+                  "The most views the integer programme takes (0: all; more is no proof)")
       ->capture_default_str();
   cmd->add_option("--ray-stride", o->params.visibility.ray_stride_px,
                   "Cast every k-th pixel's ray in u and v (1: every pixel)")

@@ -33,6 +33,8 @@ const char* to_string(CoverStatus s) {
       return "optimal";
     case CoverStatus::kTimeLimit:
       return "time_limit";
+    case CoverStatus::kRestricted:
+      return "restricted";
     case CoverStatus::kNothingToCover:
       return "nothing_to_cover";
     case CoverStatus::kInfeasible:
@@ -50,12 +52,26 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Greedy weighted partial cover: columns (row ids each), row weights; picks the column with
-/// the most uncovered weight (ties to the lower index) until `required` weight is covered,
-/// then drops picks that became redundant (latest first). Returns column indices, ascending.
+/// Greedy weighted partial cover: columns (row ids each), row weights; after the `fixed`
+/// columns (in their order, while short of `required`), picks the column with the most
+/// uncovered weight (ties to the lower index) until `required` weight is covered, then drops
+/// picks that became redundant (latest first). Returns column indices, ascending.
 std::vector<std::size_t> greedy(const std::vector<Ids>& columns,
-                                const std::vector<std::uint64_t>& weight, std::uint64_t required) {
+                                const std::vector<std::uint64_t>& weight, std::uint64_t required,
+                                const std::vector<std::size_t>& fixed = {}) {
   std::vector<std::uint8_t> covered(weight.size(), 0);
+  std::vector<std::size_t> picks;
+  std::uint64_t done = 0;
+  for (std::size_t j : fixed) {
+    if (done >= required) break;
+    picks.push_back(j);
+    for (std::uint32_t r : columns[j]) {
+      if (!covered[r]) {
+        covered[r] = 1;
+        done += weight[r];
+      }
+    }
+  }
   auto gain = [&](std::size_t j) {
     std::uint64_t g = 0;
     for (std::uint32_t r : columns[j]) g += covered[r] ? 0 : weight[r];
@@ -72,8 +88,6 @@ std::vector<std::size_t> greedy(const std::vector<Ids>& columns,
     const std::uint64_t g = gain(j);
     if (g > 0) queue.push({g, j});
   }
-  std::vector<std::size_t> picks;
-  std::uint64_t done = 0;
   while (done < required && !queue.empty()) {
     const Entry top = queue.top();
     queue.pop();
@@ -311,37 +325,41 @@ CoverResult solve_cover(const std::vector<Ids>& sets, std::size_t num_elements,
   }
   r.rows = kept_rows;
 
-  // The integer programme: x_j for the columns (0..J-1), then in a partial cover y_g.
-  const int J = static_cast<int>(cols.size());
+  // The programme. Rows: the kept groups (>= 1), or in a partial cover every group (x - y_g
+  // >= 0) and the weight row (sum w_g y_g >= required). Columns: in a partial cover the y_g
+  // first, then the x_j of the columns in play.
   const int G = static_cast<int>(kept_rows);
   const double inf = std::numeric_limits<double>::max();  // COIN_DBL_MAX
-  Programme lp;
-  lp.rows = full ? G : G + 1;
-  for (int j = 0; j < J; ++j) {
-    for (std::uint32_t g : rows_of[j]) {
-      lp.index.push_back(static_cast<int>(g));
-      lp.value.push_back(1.0);
+  const int num_rows = full ? G : G + 1;
+  std::vector<double> row_lo(static_cast<std::size_t>(num_rows), full ? 1.0 : 0.0);
+  std::vector<double> row_hi(static_cast<std::size_t>(num_rows), inf);
+  if (!full) row_lo[static_cast<std::size_t>(G)] = static_cast<double>(r.required);
+  auto add_x = [&](const std::vector<std::size_t>& which, Programme& p) {
+    for (std::size_t j : which) {
+      for (std::uint32_t g : rows_of[j]) {
+        p.index.push_back(static_cast<int>(g));
+        p.value.push_back(1.0);
+      }
+      p.start.push_back(static_cast<CoinBigIndex>(p.index.size()));
+      p.obj.push_back(1.0);
+      p.col_lo.push_back(0.0);
+      p.col_hi.push_back(1.0);
     }
-    lp.start.push_back(static_cast<CoinBigIndex>(lp.index.size()));
-    lp.obj.push_back(1.0);
-  }
-  if (!full) {
+  };
+  auto add_y = [&](Programme& p) {
+    if (full) return;
     for (int g = 0; g < G; ++g) {
-      lp.index.push_back(g);
-      lp.value.push_back(-1.0);
-      lp.index.push_back(G);
-      lp.value.push_back(static_cast<double>(weight[g]));
-      lp.start.push_back(static_cast<CoinBigIndex>(lp.index.size()));
-      lp.obj.push_back(0.0);
+      p.index.push_back(g);
+      p.value.push_back(-1.0);
+      p.index.push_back(G);
+      p.value.push_back(static_cast<double>(weight[static_cast<std::size_t>(g)]));
+      p.start.push_back(static_cast<CoinBigIndex>(p.index.size()));
+      p.obj.push_back(0.0);
+      p.col_lo.push_back(0.0);
+      p.col_hi.push_back(1.0);
     }
-  }
-  lp.cols = static_cast<int>(lp.obj.size());
-  lp.col_lo.assign(lp.cols, 0.0);
-  lp.col_hi.assign(lp.cols, 1.0);
-  lp.row_lo.assign(lp.rows, full ? 1.0 : 0.0);
-  if (!full) lp.row_lo[G] = static_cast<double>(r.required);
-  lp.row_hi.assign(lp.rows, inf);
-  r.nonzeros = lp.index.size();
+  };
+  const int y_cols = full ? 0 : G;
 
   auto finish_with = [&](const std::vector<std::size_t>& reduced) {
     r.chosen.clear();
@@ -357,81 +375,190 @@ CoverResult solve_cover(const std::vector<Ids>& sets, std::size_t num_elements,
     }
   };
 
-  // The LP relaxation by Clp's dual simplex (the all-slack basis is dual feasible: every
-  // cost is >= 0). The time limit counts CPU seconds, as Clp and Cbc do by default: on a
-  // loaded machine a wall-clock limit would make the result depend on the load.
+  // The time limit counts CPU seconds, as Clp and Cbc do by default: on a loaded machine a
+  // wall-clock limit would make the result depend on the load.
   const std::clock_t cpu0 = std::clock();
+  auto cpu_left = [&] {
+    return params.time_limit_s - static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  };
+
+  // The LP relaxation over every column by column generation (Clp): a master LP over some
+  // columns (first the greedy cover's), priced against the rest with its duals; a column
+  // with reduced cost 1 - (sum of its rows' duals) < 0 enters, until none does. Before that,
+  // each round's duals scaled to feasibility give Farley's bound, master / max_j (1 - d_j),
+  // a lower bound on the LP's optimum.
+  std::vector<std::size_t> master = start;
+  std::vector<std::uint8_t> in_master(cols.size(), 0);
+  for (std::size_t j : master) in_master[j] = 1;
+  std::vector<double> reduced(cols.size(), 0.0);
+  bool lp_done = false;
+  double farley = 0.0;
+  std::vector<double> x_lp;  // per master column (in `master` order)
   {
     ClpModel clp;
     Clp_setLogLevel(clp.m, 0);
-    Clp_loadProblem(clp.m, lp.cols, lp.rows, lp.start.data(), lp.index.data(), lp.value.data(),
-                    lp.col_lo.data(), lp.col_hi.data(), lp.obj.data(), lp.row_lo.data(),
-                    lp.row_hi.data());
+    Programme p0;
+    add_y(p0);
+    add_x(master, p0);
+    Clp_loadProblem(clp.m, static_cast<int>(p0.obj.size()), num_rows, p0.start.data(),
+                    p0.index.data(), p0.value.data(), p0.col_lo.data(), p0.col_hi.data(),
+                    p0.obj.data(), row_lo.data(), row_hi.data());
     Clp_setOptimizationDirection(clp.m, 1.0);
-    Clp_setMaximumSeconds(clp.m, params.time_limit_s);
+    // The all-slack basis is dual feasible (every cost >= 0): dual simplex first, then
+    // primal simplex from the last basis after each round of entering columns.
+    Clp_setMaximumSeconds(clp.m, std::max(cpu_left(), 1e-3));
     Clp_dual(clp.m, 0);
-    if (Clp_isProvenOptimal(clp.m)) {
-      r.lp_bound = Clp_objectiveValue(clp.m);
-    } else {
-      finish_with(start);
-      r.status = CoverStatus::kTimeLimit;
-      r.lower_bound = 0.0;
-      r.gap = r.chosen.empty() ? 0.0 : 1.0;
-      r.message = "Clp: the LP relaxation did not finish (status " +
-                  std::to_string(Clp_status(clp.m)) + "): the greedy cover";
-      r.time_s = seconds_since(t0);
-      return r;
+    for (;;) {
+      if (!Clp_isProvenOptimal(clp.m)) break;
+      const double* y = Clp_dualRowSolution(clp.m);
+      double most_negative = 0.0;
+      std::vector<std::pair<double, std::size_t>> entering;
+      for (std::size_t j = 0; j < cols.size(); ++j) {
+        double d = 1.0;
+        for (std::uint32_t g : rows_of[j]) d -= y[g];
+        reduced[j] = d;
+        most_negative = std::min(most_negative, d);
+        if (!in_master[j] && d < -1e-9) entering.push_back({d, j});
+      }
+      const double objective = Clp_objectiveValue(clp.m);
+      farley = std::max(farley, objective / (1.0 - most_negative));
+      if (entering.empty()) {
+        lp_done = true;
+        r.lp_bound = objective;
+        const double* x = Clp_primalColumnSolution(clp.m);
+        x_lp.assign(x + y_cols, x + y_cols + master.size());
+        break;
+      }
+      if (cpu_left() <= 0.0) break;
+      // The most negative first (ties to the lower index), a batch at a time.
+      const std::size_t batch =
+          std::min(entering.size(), std::max<std::size_t>(100, master.size() / 2));
+      std::partial_sort(entering.begin(), entering.begin() + static_cast<long>(batch),
+                        entering.end());
+      std::vector<std::size_t> add;
+      for (std::size_t k = 0; k < batch; ++k) add.push_back(entering[k].second);
+      Programme p;
+      add_x(add, p);
+      Clp_addColumns(clp.m, static_cast<int>(add.size()), p.col_lo.data(), p.col_hi.data(),
+                     p.obj.data(), p.start.data(), p.index.data(), p.value.data());
+      for (std::size_t j : add) {
+        in_master[j] = 1;
+        master.push_back(j);
+      }
+      Clp_setMaximumSeconds(clp.m, std::max(cpu_left(), 1e-3));
+      Clp_primal(clp.m, 0);
     }
   }
+  r.lp_columns = master.size();
 
-  // Branch and cut by Cbc, one thread (deterministic), for what is left of the time limit.
-  // Not from the greedy cover: Cbc 2.10's MIP start skips its own root heuristics (on
-  // paper_room they find 13 views where the greedy has 19) and spent minutes at the root.
-  const double left_s =
-      params.time_limit_s - static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  // LP rounding: the columns the LP takes at >= t, completed greedily; the best of these
+  // and the plain greedy cover is the incumbent.
   std::vector<std::size_t> best = start;
+  if (lp_done) {
+    std::vector<std::size_t> by_x(master.size());
+    for (std::size_t k = 0; k < by_x.size(); ++k) by_x[k] = k;
+    std::stable_sort(by_x.begin(), by_x.end(),
+                     [&](std::size_t a, std::size_t b) { return x_lp[a] > x_lp[b]; });
+    for (double t : {0.999, 0.5, 0.25, 1e-6}) {
+      std::vector<std::size_t> fixed;
+      for (std::size_t k : by_x) {
+        if (x_lp[k] >= t) fixed.push_back(master[k]);
+      }
+      const std::vector<std::size_t> rounded = greedy(col_groups, weight, r.required, fixed);
+      if (rounded.size() < best.size()) best = rounded;
+    }
+  }
+  r.rounding_views = best.size();
+
+  // The integer programme by Cbc over the columns that can be in a cover smaller than the
+  // incumbent: for any cover, views >= LP + the sum of its columns' reduced costs, so a column
+  // with LP + d_j > incumbent - 1 is in none (exact). If more than max_ilp_columns are left,
+  // the ones of least reduced cost: Cbc's result is then a cover, not a proof.
+  const double incumbent = static_cast<double>(best.size());
+  std::vector<std::size_t> in_play;
+  bool exact = lp_done;
+  if (lp_done) {
+    for (std::size_t j = 0; j < cols.size(); ++j) {
+      if (r.lp_bound + reduced[j] <= incumbent - 1.0 + 1e-6) in_play.push_back(j);
+    }
+    if (params.max_ilp_columns > 0 && in_play.size() > params.max_ilp_columns) {
+      exact = false;
+      std::stable_sort(in_play.begin(), in_play.end(),
+                       [&](std::size_t a, std::size_t b) { return reduced[a] < reduced[b]; });
+      in_play.resize(params.max_ilp_columns);
+      std::sort(in_play.begin(), in_play.end());
+    }
+  }
+  r.ilp_columns = in_play.size();
   bool proven = false;
   double bound = -inf;
-  if (left_s > 0.0) {
+  if (!lp_done) {
+    r.message = "Clp: the LP relaxation did not finish within the time limit (" +
+                std::to_string(master.size()) + " of " + std::to_string(cols.size()) +
+                " columns in its master): the greedy cover";
+  } else if (in_play.empty()) {
+    proven = true;  // no column can be in a smaller cover
+    r.message = "the LP bound proves the incumbent optimal";
+  } else if (cpu_left() <= 0.0) {
+    r.message = "the LP relaxation used the whole time limit";
+  } else {
+    Programme p;
+    add_y(p);
+    add_x(in_play, p);
+    r.nonzeros = p.index.size();
     CbcModel cbc;
-    Cbc_loadProblem(cbc.m, lp.cols, lp.rows, lp.start.data(), lp.index.data(), lp.value.data(),
-                    lp.col_lo.data(), lp.col_hi.data(), lp.obj.data(), lp.row_lo.data(),
-                    lp.row_hi.data());
+    Cbc_loadProblem(cbc.m, static_cast<int>(p.obj.size()), num_rows, p.start.data(), p.index.data(),
+                    p.value.data(), p.col_lo.data(), p.col_hi.data(), p.obj.data(), row_lo.data(),
+                    row_hi.data());
     Cbc_setObjSense(cbc.m, 1.0);
-    for (int j = 0; j < lp.cols; ++j) Cbc_setInteger(cbc.m, j);
+    for (int j = 0; j < static_cast<int>(p.obj.size()); ++j) Cbc_setInteger(cbc.m, j);
     Cbc_setLogLevel(cbc.m, 0);
     Cbc_setParameter(cbc.m, "log", "0");
     Cbc_setParameter(cbc.m, "slog", "0");
-    Cbc_setParameter(cbc.m, "threads", "0");
-    Cbc_setMaximumSeconds(cbc.m, left_s);  // CPU seconds, Cbc's default time mode
+    Cbc_setParameter(cbc.m, "threads", "0");  // one thread: deterministic
+    Cbc_setMaximumSeconds(cbc.m, cpu_left());
+    // No MIP start: Cbc 2.10's skips its own root heuristics, which beat greedy (on
+    // paper_room 13 views against 19), and it then spent minutes at the root.
     Cbc_solve(cbc.m);
     const double* x = Cbc_bestSolution(cbc.m);
     if (x != nullptr) {
       std::vector<std::size_t> found;
-      for (int j = 0; j < J; ++j) {
-        if (x[j] > 0.5) found.push_back(static_cast<std::size_t>(j));
+      for (std::size_t k = 0; k < in_play.size(); ++k) {
+        if (x[static_cast<std::size_t>(y_cols) + k] > 0.5) found.push_back(in_play[k]);
       }
-      if (found.size() <= best.size()) best = found;
+      if (found.size() < best.size()) best = found;
     }
-    proven = Cbc_isProvenOptimal(cbc.m) != 0 && x != nullptr;
+    const bool cbc_proven = Cbc_isProvenOptimal(cbc.m) != 0;
+    // Within the columns in play Cbc's bound holds; a cover beyond them has at least the
+    // incumbent's views (exact) or is unknown (restricted).
     bound = Cbc_getBestPossibleObjValue(cbc.m);
-    r.message = "Cbc: " +
-                std::string(proven ? "integer optimum"
+    if (exact) {
+      proven = cbc_proven;
+      bound = std::min(bound, incumbent);
+    } else {
+      bound = -inf;
+    }
+    r.message = "Cbc over " + std::to_string(in_play.size()) + " of " +
+                std::to_string(cols.size()) + " columns: " +
+                std::string(cbc_proven ? "optimal among them"
                             : Cbc_isSecondsLimitReached(cbc.m)
                                 ? "stopped by the time limit"
                                 : "stopped, status " + std::to_string(Cbc_status(cbc.m))) +
                 " after " + std::to_string(Cbc_getNodeCount(cbc.m)) + " nodes";
-  } else {
-    r.message = "the LP relaxation used the whole time limit: the greedy cover";
   }
   finish_with(best);
   const double views = static_cast<double>(r.chosen.size());
   // The objective is a count: every bound rounds up.
-  const double lp_int = std::ceil(r.lp_bound - 1e-6);
-  const double bb = std::isfinite(bound) && bound > -inf ? std::ceil(bound - 1e-6) : lp_int;
+  const double lp_int =
+      lp_done ? std::ceil(r.lp_bound - 1e-6) : std::max(1.0, std::ceil(farley - 1e-6));
+  const double bb = bound > -inf ? std::ceil(bound - 1e-6) : lp_int;
   r.lower_bound = proven ? views : std::min(views, std::max(lp_int, bb));
   r.gap = views > 0.0 ? (views - r.lower_bound) / views : 0.0;
-  r.status = r.lower_bound >= views ? CoverStatus::kOptimal : CoverStatus::kTimeLimit;
+  if (r.lower_bound >= views) {
+    r.status = CoverStatus::kOptimal;
+  } else {
+    r.status = exact || !lp_done ? CoverStatus::kTimeLimit : CoverStatus::kRestricted;
+  }
   r.time_s = seconds_since(t0);
   return r;
 }

@@ -3,10 +3,12 @@
 // random instances.
 #include "harmex/oracle/cover.hpp"
 
+#include <Clp_C_Interface.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "harmex/core/error.hpp"
@@ -176,6 +178,93 @@ TEST(Cover, AgreesWithExhaustiveSearchOnRandomInstances) {
   }
   // Some of these instances fool greedy, so the solver is doing more than greedy does.
   EXPECT_GT(greedy_worse, 0);
+}
+
+/// A seeded random instance: n cells, m sets each seeing a cell with probability p, every
+/// cell in some set.
+Sets random_sets(std::mt19937_64& rng, std::size_t n, std::size_t m, double p) {
+  Sets sets(m);
+  for (auto& s : sets) {
+    for (std::uint32_t e = 0; e < n; ++e) {
+      if (uniform_unit(rng) < p) s.push_back(e);
+    }
+  }
+  for (std::uint32_t e = 0; e < n; ++e) {
+    auto& s = sets[uniform_below(rng, m)];
+    if (!std::binary_search(s.begin(), s.end(), e)) {
+      s.insert(std::upper_bound(s.begin(), s.end(), e), e);
+    }
+  }
+  return sets;
+}
+
+/// The LP relaxation of the plain cover (no reductions) solved in one go by Clp.
+double full_lp(const Sets& sets, std::size_t n) {
+  std::vector<CoinBigIndex> start{0};
+  std::vector<int> index;
+  std::vector<double> value, lo(sets.size(), 0.0), hi(sets.size(), 1.0), obj(sets.size(), 1.0);
+  for (const auto& s : sets) {
+    for (std::uint32_t e : s) {
+      index.push_back(static_cast<int>(e));
+      value.push_back(1.0);
+    }
+    start.push_back(static_cast<CoinBigIndex>(index.size()));
+  }
+  std::vector<double> row_lo(n, 1.0), row_hi(n, std::numeric_limits<double>::max());
+  Clp_Simplex* clp = Clp_newModel();
+  Clp_setLogLevel(clp, 0);
+  Clp_loadProblem(clp, static_cast<int>(sets.size()), static_cast<int>(n), start.data(),
+                  index.data(), value.data(), lo.data(), hi.data(), obj.data(), row_lo.data(),
+                  row_hi.data());
+  Clp_dual(clp, 0);
+  const double v = Clp_isProvenOptimal(clp) ? Clp_objectiveValue(clp) : -1.0;
+  Clp_deleteModel(clp);
+  return v;
+}
+
+TEST(Cover, ColumnGenerationReachesTheLpOverEverySet) {
+  std::mt19937_64 rng(stream_seed(5, "oracle.cover.lp"));
+  for (int trial = 0; trial < 3; ++trial) {
+    const std::size_t n = 80, m = 400;
+    const Sets sets = random_sets(rng, n, m, 0.05);
+    CoverParams p;
+    p.time_limit_s = 0.2;  // the LP takes milliseconds; the integer programme is not at issue
+    const CoverResult r = solve_cover(sets, n, 0, p);
+    ASSERT_TRUE(std::isfinite(r.lp_bound)) << r.message;
+    EXPECT_NEAR(r.lp_bound, full_lp(sets, n), 1e-6) << trial;
+    EXPECT_LE(r.lp_columns, r.columns);
+    EXPECT_LE(r.lower_bound, static_cast<double>(r.chosen.size()));
+    EXPECT_LE(r.rounding_views, r.greedy_views);
+    EXPECT_LE(r.chosen.size(), r.rounding_views);
+    EXPECT_EQ(r.covered, n);
+  }
+}
+
+TEST(Cover, AnIntegerProgrammeOverTooFewColumnsIsACoverButNoProof) {
+  std::mt19937_64 rng(stream_seed(9, "oracle.cover.restricted"));
+  int restricted = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Sets sets = random_sets(rng, 40, 60, 0.1);
+    CoverParams p;
+    p.max_ilp_columns = 3;
+    const CoverResult r = solve_cover(sets, 40, 0, p);
+    EXPECT_LE(r.ilp_columns, 3u);
+    EXPECT_EQ(covered_by(sets, r.chosen, 40), 40u);
+    const CoverResult all = solve_cover(sets, 40, 0, CoverParams{});
+    ASSERT_EQ(all.status, CoverStatus::kOptimal);
+    EXPECT_GE(r.chosen.size(), all.chosen.size());
+    if (r.status == CoverStatus::kRestricted) {
+      ++restricted;
+      EXPECT_DOUBLE_EQ(r.lower_bound, std::ceil(r.lp_bound - 1e-6));
+      EXPECT_GT(r.gap, 0.0);
+    } else {
+      // Proven only by the LP bound itself.
+      EXPECT_EQ(r.status, CoverStatus::kOptimal);
+      EXPECT_EQ(r.chosen.size(), all.chosen.size());
+      EXPECT_DOUBLE_EQ(std::ceil(r.lp_bound - 1e-6), static_cast<double>(r.chosen.size()));
+    }
+  }
+  EXPECT_GT(restricted, 0);
 }
 
 }  // namespace

@@ -11,11 +11,17 @@
 // or the same set at a higher index) is dropped, since swapping it for that view keeps any
 // cover a cover with no more views; cells seen by exactly the same views become one row (a
 // partial cover weighs its y by the cell count); in a plain cover, a row whose views include
-// all the views of another row is dropped (covering that one covers it). The greedy cover
-// (most new cells first, ties to the lower index) is kept where Cbc, stopped by the time
-// limit, has nothing better. The LP relaxation's optimum is a lower bound on the number of
-// views of any cover; the branch and cut's best bound, where it stops early, may be a
-// tighter one.
+// all the views of another row is dropped (covering that one covers it).
+//
+// The LP relaxation over every view is solved by column generation: a master LP over the
+// greedy cover's views (most new cells first, ties to the lower index), priced against all
+// the others with its duals until no view has a negative reduced cost; its optimum is a lower
+// bound on the number of views of any cover. Rounding its solution (the views it takes at
+// >= t, completed greedily) gives the incumbent. Cbc then solves the integer programme over
+// the views that can be in a cover smaller than the incumbent (LP + reduced cost <=
+// incumbent - 1: exact); where more than max_ilp_columns are left it takes those of least
+// reduced cost, and its answer is a cover but no proof (status kRestricted, the gap from the
+// LP bound). The greedy or rounded cover is kept where Cbc has nothing better.
 #pragma once
 
 #include <cstddef>
@@ -34,8 +40,11 @@ struct CoverParams {
   /// and Cbc's own clock), > 0. A solve it stops reports its gap; only a solve that finishes
   /// within it is the same everywhere (Cbc runs one thread).
   double time_limit_s = 60.0;
-  /// Drop dominated views before the solve (exact: the optimum is unchanged).
+  /// Drop dominated views and rows before the solve (exact: the optimum is unchanged).
   bool prune_dominated = true;
+  /// The most views the integer programme takes (those of least reduced cost); more than
+  /// this and Cbc rarely gets past its root within a minute. 0: no limit.
+  std::size_t max_ilp_columns = 4000;
   /// Throws InvalidArgument naming the field ("cover.coverage_fraction: ...").
   void validate() const;
 };
@@ -43,11 +52,12 @@ struct CoverParams {
 enum class CoverStatus {
   kOptimal,         ///< the chosen views are proven fewest
   kTimeLimit,       ///< stopped by the time limit: a cover, `gap` from the best bound
+  kRestricted,      ///< the integer programme saw max_ilp_columns views: a cover, no proof
   kNothingToCover,  ///< what is already covered meets the fraction: no view needed
   kInfeasible,      ///< the sets cannot cover the required number of cells
 };
 
-/// "optimal", "time_limit", "nothing_to_cover", "infeasible".
+/// "optimal", "time_limit", "restricted", "nothing_to_cover", "infeasible".
 const char* to_string(CoverStatus s);
 
 struct CoverResult {
@@ -55,16 +65,21 @@ struct CoverResult {
   std::vector<std::size_t> chosen;  ///< indices into the sets, ascending
   std::size_t required = 0;         ///< cells the chosen sets had to cover
   std::size_t covered = 0;          ///< cells they cover
-  /// The LP relaxation's optimum: no cover has fewer views (NaN if the LP did not finish).
+  /// The LP relaxation's optimum over every view: no cover has fewer views (NaN if the
+  /// column generation did not finish within the time limit).
   double lp_bound = std::numeric_limits<double>::quiet_NaN();
-  /// The best proven lower bound on the number of views (an integer; >= ceil(lp_bound)).
+  /// The best proven lower bound on the number of views (an integer; >= ceil(lp_bound);
+  /// without the LP, Farley's bound from the last duals).
   double lower_bound = std::numeric_limits<double>::quiet_NaN();
   /// (views - lower_bound) / views: 0 when optimal.
   double gap = std::numeric_limits<double>::quiet_NaN();
-  std::size_t greedy_views = 0;  ///< the greedy cover's size (kept if Cbc finds no smaller)
-  std::size_t columns = 0;       ///< views left after dropping dominated ones
-  std::size_t rows = 0;          ///< groups of cells seen by the same views
-  std::size_t nonzeros = 0;      ///< matrix entries of the programme solved
+  std::size_t greedy_views = 0;    ///< the greedy cover's size
+  std::size_t rounding_views = 0;  ///< the best of greedy and LP rounding: Cbc's to beat
+  std::size_t columns = 0;         ///< views left after dropping dominated ones
+  std::size_t rows = 0;            ///< rows of the programme (groups of cells)
+  std::size_t lp_columns = 0;      ///< views in the column generation's last master LP
+  std::size_t ilp_columns = 0;     ///< views the integer programme took
+  std::size_t nonzeros = 0;        ///< matrix entries of the integer programme
   double time_s = 0.0;
   std::string message;  ///< what the solver said, in words
 };
