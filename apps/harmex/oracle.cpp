@@ -52,6 +52,10 @@ void check_options(const OracleOptions& o, const CLI::App& cmd) {
       !(std::isfinite(p.cover.time_limit_s) && p.cover.time_limit_s > 0.0)) {
     fail("--time-limit", "must be a number of seconds > 0");
   }
+  if (cmd.count("--lp-time-limit") &&
+      !(std::isfinite(p.cover.lp_time_limit_s) && p.cover.lp_time_limit_s > 0.0)) {
+    fail("--lp-time-limit", "must be a number of seconds > 0");
+  }
   if (cmd.count("--ray-stride") && p.visibility.ray_stride_px < 1) {
     fail("--ray-stride", "must be a whole number of pixels >= 1");
   }
@@ -106,6 +110,7 @@ Json oracle_json(const std::string& world_file, const sim::WorldSpec& spec,
   j["ray_stride_px"] = p.visibility.ray_stride_px;
   j["coverage_fraction"] = p.cover.coverage_fraction;
   j["time_limit_s"] = p.cover.time_limit_s;
+  j["lp_time_limit_s"] = p.cover.lp_time_limit_s;
   j["candidate_positions"] = r.candidate_positions;
   j["candidates"] = r.candidates;
   j["candidates_seeing"] = r.candidates_seeing;
@@ -246,8 +251,12 @@ void add_oracle_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--time-limit", o->params.cover.time_limit_s,
                   "The set cover's time limit (CPU s); a stopped solve reports its gap")
       ->capture_default_str();
-  cmd->add_option("--max-ilp-columns", o->params.cover.max_ilp_columns,
-                  "The most views the integer programme takes (0: all; more is no proof)")
+  cmd->add_option("--lp-time-limit", o->params.cover.lp_time_limit_s,
+                  "The LP relaxation's time limit (CPU s); stopped, it reports Farley's bound")
+      ->capture_default_str();
+  cmd->add_option("--max-ilp-nonzeros", o->params.cover.max_ilp_nonzeros,
+                  "The largest integer programme, in matrix entries (0: no limit); beyond it, "
+                  "the views of least reduced cost, and no proof")
       ->capture_default_str();
   cmd->add_option("--ray-stride", o->params.visibility.ray_stride_px,
                   "Cast every k-th pixel's ray in u and v (1: every pixel)")

@@ -25,6 +25,9 @@ void CoverParams::validate() const {
   if (!(std::isfinite(time_limit_s) && time_limit_s > 0.0)) {
     throw InvalidArgument("cover.time_limit_s: must be a finite number > 0");
   }
+  if (!(std::isfinite(lp_time_limit_s) && lp_time_limit_s > 0.0)) {
+    throw InvalidArgument("cover.lp_time_limit_s: must be a finite number > 0");
+  }
 }
 
 const char* to_string(CoverStatus s) {
@@ -375,11 +378,12 @@ CoverResult solve_cover(const std::vector<Ids>& sets, std::size_t num_elements,
     }
   };
 
-  // The time limit counts CPU seconds, as Clp and Cbc do by default: on a loaded machine a
+  // The time limits count CPU seconds, as Clp and Cbc do by default: on a loaded machine a
   // wall-clock limit would make the result depend on the load.
-  const std::clock_t cpu0 = std::clock();
+  std::clock_t cpu0 = std::clock();
+  double budget_s = params.lp_time_limit_s;
   auto cpu_left = [&] {
-    return params.time_limit_s - static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+    return budget_s - static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   };
 
   // The LP relaxation over every column by column generation (Clp): a master LP over some
@@ -472,35 +476,46 @@ CoverResult solve_cover(const std::vector<Ids>& sets, std::size_t num_elements,
 
   // The integer programme by Cbc over the columns that can be in a cover smaller than the
   // incumbent: for any cover, views >= LP + the sum of its columns' reduced costs, so a column
-  // with LP + d_j > incumbent - 1 is in none (exact). If more than max_ilp_columns are left,
-  // the ones of least reduced cost: Cbc's result is then a cover, not a proof.
+  // with LP + d_j > incumbent - 1 is in none (exact). If their matrix has more than
+  // max_ilp_nonzeros entries, those of least reduced cost up to it: Cbc's result is then a
+  // cover, not a proof.
   const double incumbent = static_cast<double>(best.size());
   std::vector<std::size_t> in_play;
   bool exact = lp_done;
   if (lp_done) {
+    std::size_t nonzeros = 0;
     for (std::size_t j = 0; j < cols.size(); ++j) {
-      if (r.lp_bound + reduced[j] <= incumbent - 1.0 + 1e-6) in_play.push_back(j);
+      if (r.lp_bound + reduced[j] <= incumbent - 1.0 + 1e-6) {
+        in_play.push_back(j);
+        nonzeros += rows_of[j].size();
+      }
     }
-    if (params.max_ilp_columns > 0 && in_play.size() > params.max_ilp_columns) {
+    if (params.max_ilp_nonzeros > 0 && nonzeros > params.max_ilp_nonzeros) {
       exact = false;
       std::stable_sort(in_play.begin(), in_play.end(),
                        [&](std::size_t a, std::size_t b) { return reduced[a] < reduced[b]; });
-      in_play.resize(params.max_ilp_columns);
+      std::size_t keep = 0;
+      nonzeros = 0;
+      while (keep < in_play.size() &&
+             nonzeros + rows_of[in_play[keep]].size() <= params.max_ilp_nonzeros) {
+        nonzeros += rows_of[in_play[keep++]].size();
+      }
+      in_play.resize(keep);
       std::sort(in_play.begin(), in_play.end());
     }
   }
   r.ilp_columns = in_play.size();
+  cpu0 = std::clock();  // the integer programme's own budget
+  budget_s = params.time_limit_s;
   bool proven = false;
   double bound = -inf;
   if (!lp_done) {
-    r.message = "Clp: the LP relaxation did not finish within the time limit (" +
+    r.message = "Clp: the LP relaxation did not finish within its time limit (" +
                 std::to_string(master.size()) + " of " + std::to_string(cols.size()) +
                 " columns in its master): the greedy cover";
   } else if (in_play.empty()) {
     proven = true;  // no column can be in a smaller cover
     r.message = "the LP bound proves the incumbent optimal";
-  } else if (cpu_left() <= 0.0) {
-    r.message = "the LP relaxation used the whole time limit";
   } else {
     Programme p;
     add_y(p);

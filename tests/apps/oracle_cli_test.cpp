@@ -87,6 +87,7 @@ TEST(OracleCli, BadFlagsAndFilesExitTwoWithOneLineNamingThem) {
       {"oracle --world " + world + " --coverage 0", "--coverage"},
       {"oracle --world " + world + " --view-spacing 0", "--view-spacing"},
       {"oracle --world " + world + " --time-limit 0", "--time-limit"},
+      {"oracle --world " + world + " --lp-time-limit 0", "--lp-time-limit"},
       {"oracle --world " + world + " --ray-stride 0", "--ray-stride"},
       {"oracle --world " + world + " --pitch 120", "--pitch"},
       {"oracle --world " + world + " --start 9 9 9", "--start"},

@@ -240,15 +240,31 @@ TEST(Cover, ColumnGenerationReachesTheLpOverEverySet) {
   }
 }
 
+TEST(Cover, AnLpStoppedEarlyLeavesFarleysBoundAndTheGreedyCover) {
+  std::mt19937_64 rng(stream_seed(5, "oracle.cover.lp"));
+  const Sets sets = random_sets(rng, 80, 400, 0.05);
+  CoverParams p;
+  p.lp_time_limit_s = 1e-9;  // one master solve, then out of time
+  const CoverResult r = solve_cover(sets, 80, 0, p);
+  EXPECT_EQ(r.status, CoverStatus::kTimeLimit);
+  EXPECT_TRUE(std::isnan(r.lp_bound));
+  EXPECT_EQ(r.chosen.size(), r.greedy_views);
+  EXPECT_EQ(covered_by(sets, r.chosen, 80), 80u);
+  // Farley's bound from the first master's duals: below the LP's optimum, and at least 1.
+  EXPECT_GE(r.lower_bound, 1.0);
+  EXPECT_LE(r.lower_bound, std::ceil(full_lp(sets, 80) - 1e-6));
+  EXPECT_GT(r.gap, 0.0);
+}
+
 TEST(Cover, AnIntegerProgrammeOverTooFewColumnsIsACoverButNoProof) {
   std::mt19937_64 rng(stream_seed(9, "oracle.cover.restricted"));
   int restricted = 0;
   for (int trial = 0; trial < 10; ++trial) {
     const Sets sets = random_sets(rng, 40, 60, 0.1);
     CoverParams p;
-    p.max_ilp_columns = 3;
+    p.max_ilp_nonzeros = 12;  // about 3 of these sets
     const CoverResult r = solve_cover(sets, 40, 0, p);
-    EXPECT_LE(r.ilp_columns, 3u);
+    EXPECT_LE(r.nonzeros, 12u);
     EXPECT_EQ(covered_by(sets, r.chosen, 40), 40u);
     const CoverResult all = solve_cover(sets, 40, 0, CoverParams{});
     ASSERT_EQ(all.status, CoverStatus::kOptimal);

@@ -19,9 +19,9 @@
 // bound on the number of views of any cover. Rounding its solution (the views it takes at
 // >= t, completed greedily) gives the incumbent. Cbc then solves the integer programme over
 // the views that can be in a cover smaller than the incumbent (LP + reduced cost <=
-// incumbent - 1: exact); where more than max_ilp_columns are left it takes those of least
-// reduced cost, and its answer is a cover but no proof (status kRestricted, the gap from the
-// LP bound). The greedy or rounded cover is kept where Cbc has nothing better.
+// incumbent - 1: exact); where their matrix has more than max_ilp_nonzeros entries it takes
+// those of least reduced cost, and its answer is a cover but no proof (status kRestricted,
+// the gap from the LP bound). The greedy or rounded cover is kept where Cbc has nothing better.
 #pragma once
 
 #include <cstddef>
@@ -36,15 +36,23 @@ struct CoverParams {
   /// Cover at least this share of all the cells to cover (those already covered count),
   /// in (0, 1].
   double coverage_fraction = 1.0;
-  /// The budget for the LP relaxation and the branch and cut together, in CPU seconds (Clp's
-  /// and Cbc's own clock), > 0. A solve it stops reports its gap; only a solve that finishes
-  /// within it is the same everywhere (Cbc runs one thread).
+  /// The integer programme's budget (Cbc's branch and cut), in CPU seconds (Cbc's own
+  /// clock, not the wall: a loaded machine does not change the result), > 0. A solve it
+  /// stops reports its gap; only a solve that finishes within it is the same everywhere (Cbc
+  /// runs one thread).
   double time_limit_s = 60.0;
+  /// The LP relaxation's budget (Clp's column generation), CPU seconds, > 0; it stops with
+  /// Farley's bound instead of the LP's optimum. The bound is worth the wait: two_floors'
+  /// LP (51,334 views, 13,129 rows) takes about 75 s.
+  double lp_time_limit_s = 300.0;
   /// Drop dominated views and rows before the solve (exact: the optimum is unchanged).
   bool prune_dominated = true;
-  /// The most views the integer programme takes (those of least reduced cost); more than
-  /// this and Cbc rarely gets past its root within a minute. 0: no limit.
-  std::size_t max_ilp_columns = 4000;
+  /// The largest integer programme (matrix entries) Cbc gets: beyond it, the views of least
+  /// reduced cost up to it. Cbc's root (its LP, cuts, feasibility pump) grows with the
+  /// matrix: on maze (9,087 rows) it left the root with no cover better than LP rounding's 88
+  /// views from 4,000 views (612k entries) in a minute, found 80 from 2,000 and 76 from 1,000
+  /// (153k). 0: no limit.
+  std::size_t max_ilp_nonzeros = 250000;
   /// Throws InvalidArgument naming the field ("cover.coverage_fraction: ...").
   void validate() const;
 };
@@ -52,7 +60,7 @@ struct CoverParams {
 enum class CoverStatus {
   kOptimal,         ///< the chosen views are proven fewest
   kTimeLimit,       ///< stopped by the time limit: a cover, `gap` from the best bound
-  kRestricted,      ///< the integer programme saw max_ilp_columns views: a cover, no proof
+  kRestricted,      ///< the integer programme saw only some views: a cover, no proof
   kNothingToCover,  ///< what is already covered meets the fraction: no view needed
   kInfeasible,      ///< the sets cannot cover the required number of cells
 };
@@ -66,7 +74,7 @@ struct CoverResult {
   std::size_t required = 0;         ///< cells the chosen sets had to cover
   std::size_t covered = 0;          ///< cells they cover
   /// The LP relaxation's optimum over every view: no cover has fewer views (NaN if the
-  /// column generation did not finish within the time limit).
+  /// column generation did not finish within lp_time_limit_s).
   double lp_bound = std::numeric_limits<double>::quiet_NaN();
   /// The best proven lower bound on the number of views (an integer; >= ceil(lp_bound);
   /// without the LP, Farley's bound from the last duals).
