@@ -24,6 +24,7 @@ void add_view_command(CLI::App& app, int& exit_code);
 /// (in name order) of each planner overlaid. A page that cannot be written is a message on
 /// stderr, not an error.
 void write_bench_views(const std::string& bench_dir);
+void add_oracle_command(CLI::App& app, int& exit_code);
 
 /// A command's run settings from the command line (io/config.hpp).
 struct SettingsOptions {
