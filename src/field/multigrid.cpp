@@ -59,6 +59,7 @@ double symmetrise(Csr& c, const std::vector<int>& contact_ptr,
     double d = 0.0;
     for (int q = c.ptr[J]; q < c.ptr[J + 1]; ++q) d += c.w[q];
     for (int q = contact_ptr[J]; q < contact_ptr[J + 1]; ++q) d += contact_g[q];
+    if (!c.reaction.empty()) d += c.reaction[J];
     c.diag[J] = d;
     c.inv_diag[J] = d > 0.0 ? 1.0 / d : 0.0;
   }
@@ -327,6 +328,11 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) {
   c.col.clear();
   c.w.clear();
   c.axis.clear();
+  // The screening term of a screened operator (Csr::reaction): the coarse row is the sum of
+  // its members' rows, so its reaction is theirs summed. Empty otherwise (and cleared, as
+  // the arrays may hold an earlier build's level).
+  const bool reaction = !a.reaction.empty();
+  c.reaction.assign(reaction ? static_cast<std::size_t>(nc) : 0, 0.0);
   c.col.reserve(static_cast<std::size_t>(nc) * 7);
   c.w.reserve(c.col.capacity());
   c.axis.reserve(c.col.capacity());
@@ -410,6 +416,12 @@ void Multigrid::coarsen(Level& fine, Level& coarse, double& setup_entries) {
       d += slot_coarse_g[sl];
     }
     coarse.contact_ptr[J + 1] = static_cast<int>(coarse.contact_slot.size());
+    if (reaction) {
+      for (int m = fine.member_ptr[J]; m < fine.member_ptr[J + 1]; ++m) {
+        c.reaction[J] += a.reaction[fine.members[m]];
+      }
+      d += c.reaction[J];
+    }
     end_j.resize(c.col.size());
     end_k.resize(c.col.size());
     c.diag[J] = d;

@@ -104,6 +104,7 @@ void build_operator(const HarmonicField& field, NeumannForm form, DomainOperator
   op.a.col.clear();
   op.a.w.clear();
   op.a.axis.clear();
+  op.a.reaction.clear();  // Laplace's rows have none (a screened solve adds its own)
   op.a.col.reserve(static_cast<std::size_t>(n) * 2 * axes);
   op.a.w.reserve(op.a.col.capacity());
   op.a.axis.reserve(op.a.col.capacity());

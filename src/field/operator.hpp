@@ -29,6 +29,11 @@ struct Csr {
   std::vector<double> diag;
   std::vector<double> inv_diag;
   std::vector<std::uint8_t> axis;  ///< per entry, the axis (0..2) the link runs along
+  /// Per row, the part of diag that is no link or Dirichlet contact: the screening term
+  /// kappa^2 h^2 of the screened operator (screened_solve.cpp). Empty for Laplace's
+  /// equation, the exploration solve, which never reads or writes it; multigrid sums it
+  /// over each coarse piece when it is set.
+  std::vector<double> reaction;
   /// A == A^T exactly (bit for bit): the face form, and every multigrid level built from it.
   bool symmetric = false;
   /// Stencil entries touched by one sweep (diagonal included): the work-unit yardstick.
@@ -37,7 +42,8 @@ struct Csr {
   std::size_t reserved_bytes() const {
     return ptr.capacity() * sizeof(int) + col.capacity() * sizeof(int) +
            w.capacity() * sizeof(double) + diag.capacity() * sizeof(double) +
-           inv_diag.capacity() * sizeof(double) + axis.capacity() * sizeof(std::uint8_t);
+           inv_diag.capacity() * sizeof(double) + axis.capacity() * sizeof(std::uint8_t) +
+           reaction.capacity() * sizeof(double);
   }
 };
 
