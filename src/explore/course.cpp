@@ -8,7 +8,8 @@
 namespace harmex::explore {
 
 Course Course::from_plan(const plan::PlanResult& plan, const map::DenseGrid& grid) {
-  Course c{plan.path, plan.goal_view_direction, plan.target, std::nullopt};
+  Course c{plan.path,    plan.goal_view_direction, plan.target,
+           std::nullopt, plan.target_cluster,      plan.replan_seen_fraction};
   if (plan.target) {
     c.aim = grid.center(*plan.target) + grid.cell_m() * plan::into_unknown(grid, *plan.target);
   }
@@ -17,7 +18,15 @@ Course Course::from_plan(const plan::PlanResult& plan, const map::DenseGrid& gri
 
 bool Course::still_good(const map::DenseGrid& grid) const {
   return path.size() > 1 && plan::path_is_free(grid, path) &&
-         (!target || map::is_frontier(grid, *target));
+         (!target || map::is_frontier(grid, *target)) && !cluster_seen(grid);
+}
+
+bool Course::cluster_seen(const map::DenseGrid& grid) const {
+  if (target_cluster.empty()) return false;
+  std::size_t seen = 0;
+  for (const map::CellIndex& c : target_cluster) seen += map::is_frontier(grid, c) ? 0 : 1;
+  return static_cast<double>(seen) >=
+         replan_seen_fraction * static_cast<double>(target_cluster.size());
 }
 
 void Course::stand_off(double standoff_m) {

@@ -19,13 +19,21 @@ struct Course {
   std::optional<map::CellIndex> target;             ///< the frontier cell it leads to
   /// The centre of the target's unknown side: what the course goes to see.
   std::optional<Eigen::Vector3d> aim;
+  /// The target's cluster and the fraction of it whose clearing ends the course
+  /// (PlanResult::target_cluster); empty for planners that aim at a cell.
+  std::vector<map::CellIndex> target_cluster;
+  double replan_seen_fraction = 0.0;
 
   /// The course of a plan; its aim one cell from the target into the unknown.
   static Course from_plan(const plan::PlanResult& plan, const map::DenseGrid& grid);
 
   /// Still worth following on a new grid: it goes somewhere, every segment lies in free
-  /// cells (plan::path_is_free, exact), and its target is still a frontier cell.
+  /// cells (plan::path_is_free, exact), its target is still a frontier cell, and less than
+  /// replan_seen_fraction of its target cluster (if any) has stopped being frontier.
   bool still_good(const map::DenseGrid& grid) const;
+  /// True once replan_seen_fraction of the target cluster is no longer frontier (false
+  /// without a cluster).
+  bool cluster_seen(const map::DenseGrid& grid) const;
 
   /// Ends the course at its last point standoff_m (straight line) from its aim, looking at
   /// the aim from there (ExplorerParams::view_standoff_m). Needs an aim.

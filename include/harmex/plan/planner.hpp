@@ -46,9 +46,16 @@ struct PlanResult {
   /// loop may then stop short of it and look at it (ExplorerParams::view_standoff_m). False
   /// where the path ends at a viewing pose the planner chose itself (frontier).
   bool ends_in_target = false;
-  std::uint64_t planning_ops = 0;  ///< solver voxel updates, or rays cast, plus expansions
-  int fallbacks = 0;               ///< streamline guard fallbacks (harmonic only)
-  int solves = 0;                  ///< field solves made (harmonic: 1 + tightened re-solves)
+  /// The frontier cells of the cluster the target belongs to, where the planner aims at a
+  /// cluster rather than a cell (frontier-tour): the loop then also drops the course once
+  /// replan_seen_fraction of these cells are no longer frontier cells (FUEL's replan rule,
+  /// Zhou et al. 2021: a fifth of the target cluster seen). Empty for the other planners:
+  /// only the target cell counts, as before.
+  std::vector<map::CellIndex> target_cluster;
+  double replan_seen_fraction = 0.0;  ///< in (0, 1] where target_cluster is set
+  std::uint64_t planning_ops = 0;     ///< solver voxel updates, or rays cast, plus expansions
+  int fallbacks = 0;                  ///< streamline guard fallbacks (harmonic only)
+  int solves = 0;                     ///< field solves made (harmonic: 1 + tightened re-solves)
   int solve_iterations = 0;
   double solve_time_s = 0.0;  ///< the field solve (harmonic) or pose scoring (frontier)
   double plan_time_s = 0.0;   ///< path extraction (streamline, A*)
