@@ -179,6 +179,11 @@ Setting setting(const char* key, Ref ref) {
 #define HARMEX_KEY(path) setting(#path, [](auto& c) -> auto& { return c.path; })
 #define HARMEX_NAMED_KEY(path, names) \
   named_setting(#path, [](auto& c) -> auto& { return c.path; }, names)
+// A planner whose name is no identifier ("gain-field"): its section is spelled as the
+// planner is (`--planner gain-field`, `planners.gain-field.kappa_per_m`), the member path
+// after it once.
+#define HARMEX_PLANNER_KEY(section, member, path) \
+  setting(section "." #path, [](auto& c) -> auto& { return c.planners.member.path; })
 // clang-format on
 
 }  // namespace
@@ -187,7 +192,8 @@ Setting setting(const char* key, Ref ref) {
 // structs declare their members: a table, not logic, so it stays one list however long.
 // Not keys: explorer.map.resolution_m and explorer.bounds (the world's); the nested
 // matchers' own num_disparities (stereo.matcher.num_disparities overrides them); vo.depth
-// (a VO run's depth is the stereo section's). The nearest-frontier planner has no settings.
+// (a VO run's depth is the stereo section's). The nearest-frontier planner has no settings;
+// the frontier-tour leg's solver and streamline keys are those its flux path reads.
 const std::vector<Setting>& settings() {
   static const std::vector<Setting> table = {
       HARMEX_KEY(planners.harmonic.solver.type),
@@ -229,6 +235,26 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(planners.frontier.min_pitch_deg),
       HARMEX_KEY(planners.frontier.max_pitch_deg),
       HARMEX_KEY(planners.frontier.keep_goal),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, kappa_per_m),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, gain_exponent),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, clusters.max_extent_m),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, neumann),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, local_tolerance),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, relevance_ratio),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, max_cycles),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, min_resolved_phi),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, clusters.max_extent_m),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, min_cluster_cells),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, heading_cost_m_per_rad),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, replan_seen_fraction),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, tour.exact_max_nodes),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, tour.max_passes),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, solver.neumann),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, solver.tolerance),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, solver.max_iterations),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, streamline.max_tightenings),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, streamline.tighten_factor),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, streamline.path_balance_ratio),
       HARMEX_KEY(explorer.scan_spacing_m),
       HARMEX_KEY(explorer.max_scans),
       HARMEX_KEY(explorer.time_limit_s),
@@ -335,6 +361,7 @@ const std::vector<Setting>& settings() {
   return table;
 }
 
+#undef HARMEX_PLANNER_KEY
 #undef HARMEX_NAMED_KEY
 #undef HARMEX_KEY
 

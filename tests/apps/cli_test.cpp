@@ -118,6 +118,27 @@ TEST(CliExplore, RunFolderAndSameSeedSameMetrics) {
   EXPECT_EQ(metrics[0], metrics[1]);
 }
 
+TEST(CliExplore, TheGainFieldAndFrontierTourPlannersCompleteTheTinyRoom) {
+  const auto dir = temp_dir("new_planners");
+  for (const std::string planner : {"gain-field", "frontier-tour"}) {
+    const auto out = dir / planner;
+    const CliRun r = harmex("explore --world " + kTinyWorld + " --planner " + planner +
+                            " --snapshot-every 0 --quiet --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << planner << ": " << r.output;
+    const nlohmann::json m = read_json(out / "metrics.json");
+    EXPECT_EQ(m["planner"], planner);
+    EXPECT_EQ(m["termination"], "complete") << planner;
+    EXPECT_GE(m["explored_surface_fraction"].get<double>(), 0.99) << planner;
+  }
+  // Their settings reach them: a kappa the planner refuses is an error naming the key.
+  const CliRun bad = harmex("explore --world " + kTinyWorld +
+                            " --planner gain-field --set planners.gain-field.kappa_per_m=0 --quiet"
+                            " --out " +
+                            (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("planners.gain-field.kappa_per_m"), std::string::npos) << bad.output;
+}
+
 TEST(CliExplore, AReusedRunFolderKeepsNoSnapshotOfAnEarlierRun) {
   const auto dir = temp_dir("reused");
   const CliRun first =

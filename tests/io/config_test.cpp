@@ -157,6 +157,32 @@ TEST(RunConfig, NestedMapsAndSetSpellTheSameKeys) {
   EXPECT_EQ(dump_config(from_text("explorer:\n")), dump_config(RunConfig{}));  // empty section
 }
 
+TEST(RunConfig, TheNewPlannersKeysAreSpelledAsThePlannersAre) {
+  // planners.<planner name>.<member path>: `--planner gain-field` is set by
+  // `planners.gain-field.kappa_per_m`, in a file as well as from --set.
+  RunConfig c;
+  apply_settings(
+      c,
+      {"planners.gain-field.kappa_per_m=2.5", "planners.gain-field.clusters.max_extent_m=3",
+       "planners.frontier-tour.replan_seen_fraction=0.5",
+       "planners.frontier-tour.tour.exact_max_nodes=8"},
+      "--set");
+  EXPECT_EQ(c.planners.gain_field.kappa_per_m, 2.5);
+  EXPECT_EQ(c.planners.gain_field.clusters.max_extent_m, 3.0);
+  EXPECT_EQ(c.planners.frontier_tour.replan_seen_fraction, 0.5);
+  EXPECT_EQ(c.planners.frontier_tour.tour.exact_max_nodes, 8);
+  const RunConfig f = from_text(
+      "planners:\n  gain-field: {gain_exponent: 0.5}\n  frontier-tour: {min_cluster_cells: 3}\n");
+  EXPECT_EQ(f.planners.gain_field.gain_exponent, 0.5);
+  EXPECT_EQ(f.planners.frontier_tour.min_cluster_cells, 3);
+  EXPECT_NE(set_error({"planners.gain-field.kappa_per_m=-1"})
+                .find("--set: planners.gain-field.kappa_per_m: '-1' refused"),
+            std::string::npos)
+      << set_error({"planners.gain-field.kappa_per_m=-1"});
+  EXPECT_NE(set_error({"planners.gain_field.kappa_per_m=1"}).find("unknown key"),
+            std::string::npos);
+}
+
 TEST(RunConfig, LayersApplyInOrderAndAFileSetsOnlyWhatItNames) {
   sim::WorldSpec world;
   world.camera.max_range_m = 4.0;
