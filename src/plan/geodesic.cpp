@@ -18,19 +18,21 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A move and the cells its cube spans besides the start (plan::can_step's rule), as linear
-// offsets: valid wherever the move's end is inside the grid, since the cube lies between.
+// The 3 x 3 x 3 block around a cell as bits (bit (dx+1) + 3 (dy+1) + 9 (dz+1), 1 = free),
+// read once per settled cell; a move is allowed (plan::can_step: every cell of the cube it
+// spans but the start free) when its cube's bits are all set. About four times fewer reads
+// than testing each move's cube on its own.
 struct Move {
   CellIndex d;
   double cost_cells;
   std::ptrdiff_t offset;
-  std::ptrdiff_t cube[7];
-  int cube_size;
+  std::uint32_t cube;  ///< the bits of the cells the move's cube spans, the start excluded
 };
 
+int bit_of(int dx, int dy, int dz) { return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
+
 std::vector<Move> moves(const DenseGrid& grid) {
-  const std::ptrdiff_t sx = 1, sy = grid.nx(),
-                       sz = static_cast<std::ptrdiff_t>(grid.nx()) * grid.ny();
+  const std::ptrdiff_t sy = grid.nx(), sz = static_cast<std::ptrdiff_t>(grid.nx()) * grid.ny();
   std::vector<Move> out;
   const int zr = grid.is_2d() ? 0 : 1;
   for (int dz = -zr; dz <= zr; ++dz) {
@@ -38,23 +40,38 @@ std::vector<Move> moves(const DenseGrid& grid) {
       for (int dx = -1; dx <= 1; ++dx) {
         const int n = std::abs(dx) + std::abs(dy) + std::abs(dz);
         if (n == 0) continue;
-        Move m{CellIndex(dx, dy, dz),
-               std::sqrt(static_cast<double>(n)),
-               dx * sx + dy * sy + dz * sz,
-               {},
-               0};
+        Move m{CellIndex(dx, dy, dz), std::sqrt(static_cast<double>(n)), dx + dy * sy + dz * sz, 0};
         for (int mask = 1; mask < 8; ++mask) {
           if (((mask & 1) && dx == 0) || ((mask & 2) && dy == 0) || ((mask & 4) && dz == 0)) {
             continue;
           }
-          m.cube[m.cube_size++] =
-              ((mask & 1) ? dx : 0) * sx + ((mask & 2) ? dy : 0) * sy + ((mask & 4) ? dz : 0) * sz;
+          m.cube |= 1u << bit_of((mask & 1) ? dx : 0, (mask & 2) ? dy : 0, (mask & 4) ? dz : 0);
         }
         out.push_back(m);
       }
     }
   }
   return out;
+}
+
+// The free bits of the block around c (outside the grid is not free).
+std::uint32_t block_bits(const DenseGrid& grid, const CellIndex& c, std::size_t i) {
+  const std::vector<CellState>& cells = grid.cells();
+  const std::ptrdiff_t sy = grid.nx(), sz = static_cast<std::ptrdiff_t>(grid.nx()) * grid.ny();
+  std::uint32_t bits = 0;
+  const int zr = grid.is_2d() ? 0 : 1;
+  for (int dz = -zr; dz <= zr; ++dz) {
+    if (c.z() + dz < 0 || c.z() + dz >= grid.nz()) continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      if (c.y() + dy < 0 || c.y() + dy >= grid.ny()) continue;
+      const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(i) + dy * sy + dz * sz;
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (c.x() + dx < 0 || c.x() + dx >= grid.nx()) continue;
+        if (cells[row + dx] == CellState::kFree) bits |= 1u << bit_of(dx, dy, dz);
+      }
+    }
+  }
+  return bits;
 }
 
 struct Entry {
@@ -75,7 +92,6 @@ struct Later {
 template <class Settle>
 std::uint64_t dijkstra(const DenseGrid& grid, const std::vector<GeodesicSeed>& seeds,
                        std::vector<double>& dist, std::vector<int>& label, Settle settle) {
-  const std::vector<CellState>& cells = grid.cells();
   const std::vector<Move> mv = moves(grid);
   dist.assign(grid.size(), kInf);
   label.assign(grid.size(), -1);
@@ -101,17 +117,11 @@ std::uint64_t dijkstra(const DenseGrid& grid, const std::vector<GeodesicSeed>& s
     done[e.index] = 1;
     ++expansions;
     if (!settle(e.index, e.d, e.label)) break;
-    const CellIndex c = grid.unlinear(e.index);
+    const std::uint32_t bits = block_bits(grid, grid.unlinear(e.index), e.index);
     for (const Move& m : mv) {
-      const CellIndex nb = c + m.d;
-      if (!grid.contains(nb)) continue;
+      if ((bits & m.cube) != m.cube) continue;  // blocked, or leaving the grid
       const std::size_t j = e.index + m.offset;
       if (done[j]) continue;
-      bool free = true;
-      for (int k = 0; k < m.cube_size && free; ++k) {
-        free = cells[e.index + m.cube[k]] == CellState::kFree;
-      }
-      if (!free) continue;
       const double nd = e.d + m.cost_cells * h;
       if (nd < dist[j] || (nd == dist[j] && e.label < label[j])) {
         dist[j] = nd;
@@ -167,18 +177,15 @@ Eigen::MatrixXd region_distances(const DenseGrid& grid, const GeodesicField& fie
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const int a = field.label[i];
     if (a < 0 || a >= labels) continue;
-    const CellIndex c = grid.unlinear(i);
+    // The move must be allowed both ways: i's own cell must be free too unless it is the
+    // seed the path starts from (a seed at distance 0 is where the robot or cluster is).
+    if (cells[i] != CellState::kFree && field.distance_m[i] > 0.0) continue;
+    const std::uint32_t bits = block_bits(grid, grid.unlinear(i), i);
     for (const Move& m : mv) {
-      const CellIndex nb = c + m.d;
-      if (!grid.contains(nb)) continue;
+      if ((bits & m.cube) != m.cube) continue;
       const std::size_t j = i + m.offset;
       const int b = field.label[j];
       if (b <= a || b >= labels) continue;  // each unordered pair once, from the lower label
-      bool free = true;
-      for (int k = 0; k < m.cube_size && free; ++k) free = cells[i + m.cube[k]] == CellState::kFree;
-      // The move must be allowed both ways: i's own cell must be free too unless it is the
-      // seed the path starts from (a seed at distance 0 is where the robot or cluster is).
-      if (!free || (cells[i] != CellState::kFree && field.distance_m[i] > 0.0)) continue;
       const double len = field.distance_m[i] + m.cost_cells * h + field.distance_m[j];
       if (len < d(a, b)) d(a, b) = d(b, a) = len;
     }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "harmex/core/error.hpp"
+#include "harmex/field/face_weights.hpp"
 #include "harmex/field/solve.hpp"
 #include "harmex/map/frontier.hpp"
 #include "harmex/plan/flux_streamline.hpp"
@@ -50,6 +51,28 @@ field::HarmonicField make_leg_problem(const map::DenseGrid& grid, const CellInde
 
 namespace {
 
+// Where the leg's streamline leaves the sensor's cell: the centre of its face with the most
+// outflow, a hair inside the neighbour. Flow diverges in every direction from the source,
+// so the field line through the sensor's own position in its cell may set off away from the
+// target (behind a stagnation plane it does) and come round a long way; the one through the
+// centre of the steepest face is the leg's central line.
+Eigen::Vector3d source_exit(const field::HarmonicField& f, const CellIndex& source,
+                            field::NeumannForm form, const Eigen::Vector3d& sensor_position) {
+  const field::FaceWeights w = field::face_weights(f, source, form);
+  int best = -1;
+  double best_out = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    if (w[k] <= 0.0) continue;
+    const double out = w[k] * (f.phi(source) - f.phi(source + map::kFaceNeighbours[k]));
+    if (out > best_out) best_out = out, best = k;
+  }
+  if (best < 0) return sensor_position;
+  const Eigen::Vector3d n = map::kFaceNeighbours[best].cast<double>();
+  Eigen::Vector3d p = f.center(source) + (0.5 + 1e-6) * f.cell_m() * n;
+  if (f.is_2d()) p.z() = sensor_position.z();
+  return p;
+}
+
 field::SolverParams tighten(field::SolverParams p, double factor) {
   p.tolerance = std::max(p.tolerance * factor, 1e-14);
   p.max_relative_change = std::max(p.max_relative_change * factor, 1e-14);
@@ -86,8 +109,12 @@ HarmonicPlan plan_leg(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_
     ++plan.solves;
     plan.total_work_units += plan.summary.work_units;
     plan.voxel_updates += plan.summary.voxel_updates;
-    plan.streamline =
-        trace_flux_streamline(grid, plan.field, sensor_position, solver.neumann, streamline);
+    const Eigen::Vector3d exit = source_exit(plan.field, sensor, solver.neumann, sensor_position);
+    plan.streamline = trace_flux_streamline(grid, plan.field, exit, solver.neumann, streamline);
+    if (exit != sensor_position) {
+      plan.streamline.points.insert(plan.streamline.points.begin(), sensor_position);
+      plan.streamline.length_m += (exit - sensor_position).norm();
+    }
     plan.total_fallbacks += plan.streamline.fallbacks;
     // Sized to the path, as the exploration solve is (plan_harmonic_path).
     const bool resolved = streamline.path_balance_ratio <= 0.0 ||

@@ -167,6 +167,28 @@ TEST(FrontierTourPlanner, TheLegEndsInItsClusterPastOtherFrontierCells) {
   }
 }
 
+TEST(FrontierTourPlanner, TheLegLeavesTheSensorTowardItsCluster) {
+  // An open 2D room, a short frontier in the middle of its left wall, the sensor near the
+  // back corner of its cell (away from the frontier): the leg is about the straight line,
+  // not the field line through the sensor's own position, which sets off backwards.
+  DenseGrid g({30, 21, 1}, Eigen::Vector3d::Zero(), 0.2, CellState::kFree);
+  for (int y = 9; y <= 11; ++y) g.set(CellIndex(0, y, 0), CellState::kUnknown);
+  const std::vector<CellIndex> target = {CellIndex(1, 9, 0), CellIndex(1, 10, 0),
+                                         CellIndex(1, 11, 0)};
+  const CellIndex s(20, 10, 0);
+  const Eigen::Vector3d sensor = g.center(s) + Eigen::Vector3d(0.09, 0.07, 0.0);
+  FrontierTourPlannerParams p;
+  const HarmonicPlan leg = plan_leg(g, sensor, s, target, p.solver, p.streamline);
+  ASSERT_TRUE(leg.streamline.reached_frontier) << leg.streamline.message;
+  double length = 0.0;
+  for (std::size_t i = 1; i < leg.streamline.points.size(); ++i) {
+    length += (leg.streamline.points[i] - leg.streamline.points[i - 1]).norm();
+  }
+  const double straight = (g.center(CellIndex(1, 10, 0)) - sensor).norm();
+  EXPECT_LT(length, 1.1 * straight) << length << " m against " << straight << " m";
+  EXPECT_EQ(leg.streamline.points.front(), sensor);
+}
+
 TEST(FrontierTourPlanner, BadParamsThrow) {
   FrontierTourPlannerParams p;
   p.replan_seen_fraction = 0.0;

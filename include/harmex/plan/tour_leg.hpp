@@ -2,7 +2,10 @@
 // that cluster alone as the sink, phi = 0 on its cells (Eq. (3)), phi = 1 at the sensor
 // cell, walls zero Neumann (Eq. (4), (5), (9)), followed from the sensor along the face-flux
 // streamline (flux_streamline.hpp), re-solved tighter where the path's cells do not balance
-// their flux (StreamlineParams::path_balance_ratio), as plan_harmonic_path does.
+// their flux (StreamlineParams::path_balance_ratio), as plan_harmonic_path does. The
+// streamline is the one through the centre of the sensor cell's face of most outflow (the
+// paper's max flow out of the source), reached in a straight line from the sensor inside its
+// cell: the field line through the sensor's own position may leave the source backwards.
 //
 // The other frontier cells are ordinary free cells of the domain, their unknown faces walls
 // (zero Neumann, as every unknown face is: no flux into unexplored space), not sinks. A sink
