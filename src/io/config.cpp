@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config_table.hpp"
+#include "harmex/io/atomic_file.hpp"
 #include "yaml_text.hpp"
 
 namespace harmex::io {
@@ -178,6 +179,7 @@ void RunConfig::validate() const {
   sources::VoStereoParams v = vo;
   v.depth = stereo;
   v.validate();
+  faults.validate();
 }
 
 std::vector<std::string> config_keys() {
@@ -286,9 +288,7 @@ std::string dump_config(const RunConfig& config, WorldKeys world_keys) {
 }
 
 void save_config(const std::string& path, const RunConfig& config) {
-  std::ofstream out(path);
-  out << dump_config(config);
-  if (!out) throw IoError(path + ": cannot write settings file");
+  write_file_atomically(path, dump_config(config));
 }
 
 }  // namespace harmex::io
