@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -90,6 +92,7 @@ TourPlan FrontierTourPlanner::plan_tour(const DenseGrid& grid, const CellIndex& 
       nearest_in_groups(grid, sensor, cluster_labels(grid, t.clusters), k_all);
   if (expansions) *expansions += from_sensor.expansions;
   t.sensor_distance_m = from_sensor.distance_m;
+  t.nearest = from_sensor.nearest;
   t.unreachable_clusters =
       static_cast<int>(std::count(t.sensor_distance_m.begin(), t.sensor_distance_m.end(), kInf));
   const std::vector<int> nodes = tour_nodes(t, params.min_cluster_cells);
@@ -157,7 +160,8 @@ PlanResult FrontierTourPlanner::plan(const PlanRequest& request) {
 
   bool on_leg = false;
   if (grid.state(ps.cell) == CellState::kFree) {
-    HarmonicPlan leg = plan_leg(grid, request.sensor_position, ps.cell, first.cells, params_.solver,
+    HarmonicPlan leg = plan_leg(grid, request.sensor_position, ps.cell, first.cells,
+                                tour_.nearest[tour_.order.front()], params_.solver,
                                 params_.streamline, &workspace_);
     field_ = std::move(leg.field);
     result.solves = leg.solves;

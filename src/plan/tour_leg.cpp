@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <utility>
 
 #include "harmex/core/error.hpp"
 #include "harmex/field/face_weights.hpp"
@@ -51,26 +52,64 @@ field::HarmonicField make_leg_problem(const map::DenseGrid& grid, const CellInde
 
 namespace {
 
-// Where the leg's streamline leaves the sensor's cell: the centre of its face with the most
-// outflow, a hair inside the neighbour. Flow diverges in every direction from the source,
-// so the field line through the sensor's own position in its cell may set off away from the
-// target (behind a stagnation plane it does) and come round a long way; the one through the
-// centre of the steepest face is the leg's central line.
-Eigen::Vector3d source_exit(const field::HarmonicField& f, const CellIndex& source,
-                            field::NeumannForm form, const Eigen::Vector3d& sensor_position) {
-  const field::FaceWeights w = field::face_weights(f, source, form);
+// The leg's streamline, traced from its end: the field line that arrives at `arrive` (the
+// target cell nearest the sensor by path) through the centre of that cell's face of most
+// inflow, followed up the flux to the source and reversed. Traced forwards from the sensor it
+// would leave through the source cell's face of most outflow, and which face that is says
+// little about where the target lies: next to a point source phi is nearly radial, the
+// direction to the sink a weak dipole on top, and the source's own walls (Eq. (9)'s doubled
+// weights) outweigh it; the field line set off the wrong way then comes round the room
+// (measured: 6 m and 28 m legs to clusters 0.2 m and 5 m away). At the sink the flow is
+// well defined: it arrives square to the frontier. Reversing the flow is negating phi (the
+// same face fluxes, opposite signs), with the source the cell the trace ends in and the
+// target cells Dirichlet cells it starts from (it never re-enters them: phi = 0 there is
+// the minimum). Returns the streamline from sensor_position to the centre of `arrive`.
+Streamline trace_back(const map::DenseGrid& grid, const field::HarmonicField& f,
+                      const CellIndex& arrive, const CellIndex& source,
+                      const Eigen::Vector3d& sensor_position, field::NeumannForm form,
+                      const StreamlineParams& params) {
+  field::HarmonicField reversed = f;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    reversed.set_phi(i, -f.phi(i));
+    if (f.role(i) == CellRole::kFrontier) reversed.set_role(i, CellRole::kSource);
+  }
+  reversed.set_role(grid.linear(source), CellRole::kFrontier);
+  const field::FaceWeights w = field::face_weights(f, arrive, form);
   int best = -1;
-  double best_out = 0.0;
+  double best_in = 0.0;
   for (int k = 0; k < 6; ++k) {
     if (w[k] <= 0.0) continue;
-    const double out = w[k] * (f.phi(source) - f.phi(source + map::kFaceNeighbours[k]));
-    if (out > best_out) best_out = out, best = k;
+    const double in = w[k] * (f.phi(arrive + map::kFaceNeighbours[k]) - f.phi(arrive));
+    if (in > best_in) best_in = in, best = k;
   }
-  if (best < 0) return sensor_position;
-  const Eigen::Vector3d n = map::kFaceNeighbours[best].cast<double>();
-  Eigen::Vector3d p = f.center(source) + (0.5 + 1e-6) * f.cell_m() * n;
-  if (f.is_2d()) p.z() = sensor_position.z();
-  return p;
+  Streamline s;
+  if (best < 0) {
+    s.status = StreamlineStatus::kStalled;
+    s.message = "no flow arrives at the target cell";
+    s.points = {sensor_position};
+    return s;
+  }
+  Eigen::Vector3d start =
+      f.center(arrive) + (0.5 - 1e-6) * f.cell_m() * map::kFaceNeighbours[best].cast<double>();
+  if (f.is_2d()) start.z() = sensor_position.z();
+  s = trace_flux_streamline(grid, reversed, start, form, params);
+  if (!s.reached_frontier) return s;
+  // Reversed: the sensor, the face crossings from the source's to the target's, its centre.
+  std::reverse(s.points.begin(), s.points.end());
+  std::reverse(s.cells.begin(), s.cells.end());
+  s.points.front() = sensor_position;
+  Eigen::Vector3d end = f.center(arrive);
+  if (f.is_2d()) end.z() = sensor_position.z();
+  s.points.push_back(end);
+  s.length_m = 0.0;
+  for (std::size_t i = 1; i < s.points.size(); ++i) {
+    s.length_m += (s.points[i] - s.points[i - 1]).norm();
+  }
+  s.target_cell = arrive;
+  s.end_view_direction = (end - start).norm() > 1e-12 ? Eigen::Vector3d((end - start).normalized())
+                                                      : Eigen::Vector3d::UnitX();
+  s.message = "reached the target cluster";
+  return s;
 }
 
 field::SolverParams tighten(field::SolverParams p, double factor) {
@@ -84,8 +123,8 @@ field::SolverParams tighten(field::SolverParams p, double factor) {
 
 HarmonicPlan plan_leg(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_position,
                       const CellIndex& sensor, const std::vector<CellIndex>& target,
-                      const field::SolverParams& solver, const StreamlineParams& streamline,
-                      field::SolverWorkspace* workspace) {
+                      const CellIndex& arrive, const field::SolverParams& solver,
+                      const StreamlineParams& streamline, field::SolverWorkspace* workspace) {
   solver.validate();
   streamline.validate();
   if (streamline.tracer != StreamlineTracer::kFlux) {
@@ -94,6 +133,10 @@ HarmonicPlan plan_leg(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_
   const auto t0 = std::chrono::steady_clock::now();
   HarmonicPlan plan;
   plan.field = make_leg_problem(grid, sensor, target);
+  if (!grid.contains(arrive) || plan.field.role(arrive) != CellRole::kFrontier) {
+    throw InvalidArgument(
+        "tour leg: the arrival cell is not a target cell in the sensor's free space");
+  }
   if (plan.field.count(CellRole::kFrontier) == 0) {
     plan.streamline.status = StreamlineStatus::kNoFrontier;
     plan.streamline.points = {sensor_position};
@@ -109,12 +152,8 @@ HarmonicPlan plan_leg(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_
     ++plan.solves;
     plan.total_work_units += plan.summary.work_units;
     plan.voxel_updates += plan.summary.voxel_updates;
-    const Eigen::Vector3d exit = source_exit(plan.field, sensor, solver.neumann, sensor_position);
-    plan.streamline = trace_flux_streamline(grid, plan.field, exit, solver.neumann, streamline);
-    if (exit != sensor_position) {
-      plan.streamline.points.insert(plan.streamline.points.begin(), sensor_position);
-      plan.streamline.length_m += (exit - sensor_position).norm();
-    }
+    plan.streamline =
+        trace_back(grid, plan.field, arrive, sensor, sensor_position, solver.neumann, streamline);
     plan.total_fallbacks += plan.streamline.fallbacks;
     // Sized to the path, as the exploration solve is (plan_harmonic_path).
     const bool resolved = streamline.path_balance_ratio <= 0.0 ||

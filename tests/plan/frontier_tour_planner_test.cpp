@@ -32,6 +32,11 @@ std::vector<std::uint8_t> frontier_mask(const DenseGrid& g) {
   return m;
 }
 
+// The cell of a cluster nearest to `from` by path.
+CellIndex nearest_cell(const DenseGrid& g, const CellIndex& from, const FrontierCluster& c) {
+  return path_to_cells(g, from, c.cells).cells.back();
+}
+
 // A 2D corridor of 0.2 m cells along y = 1, 70 cells long, walled above and below, with an
 // unknown cell above it at x = 2, 32, 47 and 62 (0.4, 6.4, 9.4, 12.4 m): four one-cell
 // clusters on a line; the sensor at x = 22 (4.4 m).
@@ -156,7 +161,8 @@ TEST(FrontierTourPlanner, TheLegEndsInItsClusterPastOtherFrontierCells) {
     for (std::size_t k = 0; k < std::min<std::size_t>(clusters.size(), 6); ++k) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " cluster " + std::to_string(k));
       const HarmonicPlan leg =
-          plan_leg(w.grid, w.sensor, s, clusters[k].cells, p.solver, p.streamline);
+          plan_leg(w.grid, w.sensor, s, clusters[k].cells, nearest_cell(w.grid, s, clusters[k]),
+                   p.solver, p.streamline);
       ASSERT_TRUE(leg.streamline.reached_frontier) << leg.streamline.message;
       EXPECT_EQ(leg.streamline.fallbacks, 0);
       const auto& cells = clusters[k].cells;
@@ -178,7 +184,8 @@ TEST(FrontierTourPlanner, TheLegLeavesTheSensorTowardItsCluster) {
   const CellIndex s(20, 10, 0);
   const Eigen::Vector3d sensor = g.center(s) + Eigen::Vector3d(0.09, 0.07, 0.0);
   FrontierTourPlannerParams p;
-  const HarmonicPlan leg = plan_leg(g, sensor, s, target, p.solver, p.streamline);
+  const HarmonicPlan leg =
+      plan_leg(g, sensor, s, target, CellIndex(1, 10, 0), p.solver, p.streamline);
   ASSERT_TRUE(leg.streamline.reached_frontier) << leg.streamline.message;
   double length = 0.0;
   for (std::size_t i = 1; i < leg.streamline.points.size(); ++i) {

@@ -61,6 +61,7 @@ struct TourPlan {
   std::vector<FrontierCluster> clusters;  ///< every reachable-frontier cluster
   std::vector<int> order;                 ///< the tour: indices into clusters
   std::vector<double> sensor_distance_m;  ///< per cluster, from the sensor (+inf: no path)
+  std::vector<map::CellIndex> nearest;    ///< per cluster, its cell nearest the sensor
   int unreachable_clusters = 0;           ///< clusters no path reaches (left out)
   double cost_m = 0.0;                    ///< the tour's cost
   bool exact = false;                     ///< the order is optimal (Held-Karp)

@@ -3,9 +3,10 @@
 // cell, walls zero Neumann (Eq. (4), (5), (9)), followed from the sensor along the face-flux
 // streamline (flux_streamline.hpp), re-solved tighter where the path's cells do not balance
 // their flux (StreamlineParams::path_balance_ratio), as plan_harmonic_path does. The
-// streamline is the one through the centre of the sensor cell's face of most outflow (the
-// paper's max flow out of the source), reached in a straight line from the sensor inside its
-// cell: the field line through the sensor's own position may leave the source backwards.
+// streamline is the one that arrives at the target cell nearest the sensor, traced from
+// there up the flux to the sensor and reversed: next to a point source the flow's direction
+// is set more by the source cell's own walls than by where the sink lies, so a trace set off
+// from the sensor may leave the wrong way and come round the room (see tour_leg.cpp).
 //
 // The other frontier cells are ordinary free cells of the domain, their unknown faces walls
 // (zero Neumann, as every unknown face is: no flux into unexplored space), not sinks. A sink
@@ -35,13 +36,15 @@ namespace harmex::plan {
 field::HarmonicField make_leg_problem(const map::DenseGrid& grid, const map::CellIndex& sensor,
                                       const std::vector<map::CellIndex>& target);
 
-/// Solves the leg's field and follows the flux streamline from sensor_position (a point in
-/// the sensor cell). The streamline's status is kNoFrontier (and nothing is solved) if no
-/// target cell is in the sensor's free space. Throws InvalidArgument as make_leg_problem,
-/// or for bad params (the streamline's tracer must be kFlux).
+/// Solves the leg's field and finds the flux streamline from sensor_position (a point in
+/// the sensor cell) to the centre of `arrive`, a target cell (the one nearest by path). The
+/// streamline's status is kNoFrontier (and nothing is solved) if no target cell is in the
+/// sensor's free space. Throws InvalidArgument as make_leg_problem, if `arrive` is no target
+/// cell of the sensor's free space, or for bad params (the tracer must be kFlux).
 HarmonicPlan plan_leg(const map::DenseGrid& grid, const Eigen::Vector3d& sensor_position,
                       const map::CellIndex& sensor, const std::vector<map::CellIndex>& target,
-                      const field::SolverParams& solver, const StreamlineParams& streamline,
+                      const map::CellIndex& arrive, const field::SolverParams& solver,
+                      const StreamlineParams& streamline,
                       field::SolverWorkspace* workspace = nullptr);
 
 }  // namespace harmex::plan
