@@ -17,8 +17,11 @@ Course Course::from_plan(const plan::PlanResult& plan, const map::DenseGrid& gri
 }
 
 bool Course::still_good(const map::DenseGrid& grid) const {
-  return path.size() > 1 && plan::path_is_free(grid, path) &&
-         (!target || map::is_frontier(grid, *target)) && !cluster_seen(grid);
+  if (path.size() <= 1 || !plan::path_is_free(grid, path)) return false;
+  // A course to a cluster goes to see the cluster, not its one target cell: it ends when
+  // enough of the cluster is seen (FUEL's rule), the cell's own clearing aside.
+  if (!target_cluster.empty()) return !cluster_seen(grid);
+  return !target || map::is_frontier(grid, *target);
 }
 
 bool Course::cluster_seen(const map::DenseGrid& grid) const {

@@ -247,6 +247,7 @@ const std::vector<Setting>& settings() {
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, min_cluster_cells),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, heading_cost_m_per_rad),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, replan_seen_fraction),
+      HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, arrive_at_centre),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, tour.exact_max_nodes),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, tour.max_passes),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, solver.neumann),

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -48,6 +46,19 @@ std::vector<int> tour_nodes(const TourPlan& t, int min_cells) {
     if (static_cast<int>(t.clusters[k].size()) >= min_cells) nodes.push_back(static_cast<int>(k));
   }
   return nodes.empty() ? all : nodes;
+}
+
+// The cluster's cell nearest its centroid among those the sensor's free space reaches
+// (every toured cluster has one: its nearest cell by path).
+CellIndex centre_cell(const DenseGrid& grid, const FrontierCluster& c,
+                      const std::vector<std::uint8_t>& reachable, const CellIndex& fallback) {
+  CellIndex best = fallback;
+  double best_d = kInf;
+  for (const CellIndex& x : c.cells) {
+    const double d = (grid.center(x) - c.centroid_m).squaredNorm();
+    if (reachable[grid.linear(x)] && d < best_d) best_d = d, best = x;
+  }
+  return best;
 }
 
 }  // namespace
@@ -160,9 +171,12 @@ PlanResult FrontierTourPlanner::plan(const PlanRequest& request) {
 
   bool on_leg = false;
   if (grid.state(ps.cell) == CellState::kFree) {
-    HarmonicPlan leg = plan_leg(grid, request.sensor_position, ps.cell, first.cells,
-                                tour_.nearest[tour_.order.front()], params_.solver,
-                                params_.streamline, &workspace_);
+    const CellIndex nearest = tour_.nearest[tour_.order.front()];
+    const CellIndex arrive = params_.arrive_at_centre
+                                 ? centre_cell(grid, first, ps.free_space.reachable, nearest)
+                                 : nearest;
+    HarmonicPlan leg = plan_leg(grid, request.sensor_position, ps.cell, first.cells, arrive,
+                                params_.solver, params_.streamline, &workspace_);
     field_ = std::move(leg.field);
     result.solves = leg.solves;
     result.solve_iterations = leg.summary.iterations;

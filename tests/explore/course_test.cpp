@@ -1,6 +1,7 @@
 // A course aimed at a frontier cluster (PlanResult::target_cluster) is dropped once the
-// given fraction of the cluster is no longer frontier, and only then; a course without a
-// cluster keeps today's rule (its target cell alone).
+// given fraction of the cluster is no longer frontier (or its path is blocked), whether its
+// target cell is seen or not; a course without a cluster keeps today's rule (its target
+// cell alone).
 #include "harmex/explore/course.hpp"
 
 #include <gtest/gtest.h>
@@ -50,11 +51,16 @@ TEST(Course, AClusterCourseEndsOnceItsFractionIsSeen) {
   EXPECT_FALSE(cluster.still_good(g));
   EXPECT_FALSE(cell.cluster_seen(g));
   EXPECT_TRUE(cell.still_good(g));
-  // The target itself seen ends both.
+  // The target cell itself seen ends the cell course, not the cluster course (one of ten).
   DenseGrid h = room();
   h.set(CellIndex(11, 5, 0), CellState::kOccupied);
-  EXPECT_FALSE(Course::from_plan(plan_to_column(h, 0.2), h).still_good(h));
+  EXPECT_TRUE(Course::from_plan(plan_to_column(h, 0.2), h).still_good(h));
   EXPECT_FALSE(Course::from_plan(plan_to_column(h, 0.0), h).still_good(h));
+  // A blocked path ends both.
+  DenseGrid b = room();
+  b.set(CellIndex(6, 5, 0), CellState::kOccupied);
+  EXPECT_FALSE(Course::from_plan(plan_to_column(b, 0.2), b).still_good(b));
+  EXPECT_FALSE(Course::from_plan(plan_to_column(b, 0.0), b).still_good(b));
 }
 
 }  // namespace

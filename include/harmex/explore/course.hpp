@@ -28,8 +28,9 @@ struct Course {
   static Course from_plan(const plan::PlanResult& plan, const map::DenseGrid& grid);
 
   /// Still worth following on a new grid: it goes somewhere, every segment lies in free
-  /// cells (plan::path_is_free, exact), its target is still a frontier cell, and less than
-  /// replan_seen_fraction of its target cluster (if any) has stopped being frontier.
+  /// cells (plan::path_is_free, exact), and its target is still a frontier cell; or, for a
+  /// course to a cluster, less than replan_seen_fraction of the cluster has stopped being
+  /// frontier (its target cell may be seen before the rest).
   bool still_good(const map::DenseGrid& grid) const;
   /// True once replan_seen_fraction of the target cluster is no longer frontier (false
   /// without a cluster).

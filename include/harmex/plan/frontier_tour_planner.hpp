@@ -47,6 +47,9 @@ struct FrontierTourPlannerParams {
   /// The course is dropped once this fraction of its cluster is no longer frontier (FUEL's
   /// fifth). In (0, 1].
   double replan_seen_fraction = 0.2;
+  /// Where the leg ends: the cluster's reachable cell nearest its centroid (true) or its
+  /// cell nearest the sensor by path (false).
+  bool arrive_at_centre = false;
   OpenTourParams tour;
   /// The leg's solve and streamline (the harmonic planner's defaults; the tracer is flux).
   field::SolverParams solver = exploration_solver_params();

@@ -47,10 +47,10 @@ struct PlanResult {
   /// where the path ends at a viewing pose the planner chose itself (frontier).
   bool ends_in_target = false;
   /// The frontier cells of the cluster the target belongs to, where the planner aims at a
-  /// cluster rather than a cell (frontier-tour): the loop then also drops the course once
+  /// cluster rather than a cell (frontier-tour): the loop then drops the course once
   /// replan_seen_fraction of these cells are no longer frontier cells (FUEL's replan rule,
-  /// Zhou et al. 2021: a fifth of the target cluster seen). Empty for the other planners:
-  /// only the target cell counts, as before.
+  /// Zhou et al. 2021: a fifth of the target cluster seen), not when the target cell alone
+  /// is. Empty for the other planners: only the target cell counts, as before.
   std::vector<map::CellIndex> target_cluster;
   double replan_seen_fraction = 0.0;  ///< in (0, 1] where target_cluster is set
   std::uint64_t planning_ops = 0;     ///< solver voxel updates, or rays cast, plus expansions
