@@ -243,6 +243,7 @@ const std::vector<Setting>& settings() {
       HARMEX_PLANNER_KEY("planners.gain-field", gain_field, relevance_ratio),
       HARMEX_PLANNER_KEY("planners.gain-field", gain_field, max_cycles),
       HARMEX_PLANNER_KEY("planners.gain-field", gain_field, min_resolved_phi),
+      HARMEX_PLANNER_KEY("planners.gain-field", gain_field, replan_seen_fraction),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, clusters.max_extent_m),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, min_cluster_cells),
       HARMEX_PLANNER_KEY("planners.frontier-tour", frontier_tour, heading_cost_m_per_rad),

@@ -56,6 +56,10 @@ void GainFieldPlannerParams::validate() const {
     throw InvalidArgument("gain-field planner: gain_exponent must be >= 0, got " +
                           std::to_string(gain_exponent));
   }
+  if (!(replan_seen_fraction >= 0.0 && replan_seen_fraction <= 1.0)) {
+    throw InvalidArgument("gain-field planner: replan_seen_fraction must be in [0, 1], got " +
+                          std::to_string(replan_seen_fraction));
+  }
   if (!(min_resolved_phi > 0.0 && min_resolved_phi < 1.0)) {
     throw InvalidArgument("gain-field planner: min_resolved_phi must be in (0, 1), got " +
                           std::to_string(min_resolved_phi));
@@ -198,6 +202,10 @@ PlanResult GainFieldPlanner::plan(const PlanRequest& request) {
   result.status = PlanStatus::kPath;
   result.ends_in_target = true;
   result.goal_view_direction = cluster_view_direction(grid, clusters[*chosen], *result.target);
+  if (params_.replan_seen_fraction > 0.0) {
+    result.target_cluster = clusters[*chosen].cells;
+    result.replan_seen_fraction = params_.replan_seen_fraction;
+  }
   result.message = msg.str();
   return result;
 }

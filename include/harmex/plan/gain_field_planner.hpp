@@ -45,6 +45,9 @@ struct GainFieldPlannerParams {
   /// phi at the sensor below this (the largest gain being 1) is taken as unresolved: the
   /// Varadhan fallback plans instead. Above the solve's floor of about 1e-30.
   double min_resolved_phi = 1e-24;
+  /// 0: the course ends when its target cell is seen (the harmonic planner's rule); in
+  /// (0, 1]: when this fraction of the target's cluster is (PlanResult::target_cluster).
+  double replan_seen_fraction = 0.0;
 
   /// The screened solve these settings give.
   field::ScreenedSolveParams screened() const;
