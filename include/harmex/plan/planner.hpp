@@ -46,14 +46,23 @@ struct PlanResult {
   /// loop may then stop short of it and look at it (ExplorerParams::view_standoff_m). False
   /// where the path ends at a viewing pose the planner chose itself (frontier).
   bool ends_in_target = false;
+  /// The frontier cells of the cluster the target belongs to, where the planner aims at a
+  /// cluster rather than a cell (frontier-tour): the loop then drops the course once
+  /// replan_seen_fraction of these cells are no longer frontier cells (FUEL's replan rule,
+  /// Zhou et al. 2021: a fifth of the target cluster seen), not when the target cell alone
+  /// is. Empty for the other planners: only the target cell counts, as before.
+  std::vector<map::CellIndex> target_cluster;
+  double replan_seen_fraction = 0.0;  ///< in (0, 1] where target_cluster is set
   /// Table I's planning ops, in the paper's units: the harmonic planner's solver cell updates
   /// (every free cell once per sweep, section VII-A), the frontier planner's rays cast to
   /// score its N hypothesised poses (N * W * H; its A* is left out, as the paper leaves it
   /// out: "the cost of A* is negligible"), the nearest-frontier planner's wavefront
-  /// expansions (the paper has no such planner; the search is all its planning).
+  /// expansions (the paper has no such planner; the search is all its planning); the
+  /// gain-field and frontier-tour planners' solver cell updates plus their searches'
+  /// expansions (the tour's Dijkstra, the fallbacks' A*), which search_expansions repeats.
   std::uint64_t planning_ops = 0;
   std::uint64_t planning_cell_steps = 0;  ///< cells the frontier's scoring rays visited
-  std::uint64_t search_expansions = 0;    ///< A* and wavefront expansions (frontier, nearest)
+  std::uint64_t search_expansions = 0;    ///< A*, wavefront and Dijkstra expansions
   int fallbacks = 0;                      ///< streamline guard fallbacks (harmonic only)
   int solves = 0;                         ///< field solves made (harmonic: 1 + tightened re-solves)
   int solve_iterations = 0;
