@@ -366,8 +366,12 @@ void add_explore_command(CLI::App& app, int& exit_code) {
       app.add_subcommand("explore", "Explore a simulated world until no frontier is left");
   sub->add_option("--world", opts->world, "World file, or the name of a shipped world")
       ->capture_default_str();
-  sub->add_option("--planner", opts->planner, "harmonic, frontier or nearest-frontier")
-      ->capture_default_str();
+  std::string planner_help = "One of:";
+  for (const std::string& name : plan::planner_names()) {
+    planner_help += ' ';
+    planner_help += name;
+  }
+  sub->add_option("--planner", opts->planner, planner_help)->capture_default_str();
   sub->add_option("--seed", opts->seed, "Seed of every random choice")->capture_default_str();
   sub->add_option("--max-scans", opts->max_scans, "Stop after this many scans")
       ->check(CLI::PositiveNumber)
