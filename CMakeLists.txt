@@ -14,6 +14,8 @@ option(HARMEX_WERROR "Treat warnings as errors" OFF)
 option(HARMEX_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(HARMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HARMEX_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# HARMEX_BUILD_PYTHON (the `harmex` Python module, python/) is declared below, once pybind11
+# has been looked for: on by default where it is found.
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -117,6 +119,11 @@ add_custom_command(
   COMMENT "Embedding the run view's page assets"
   VERBATIM)
 target_sources(harmex_io PRIVATE ${_view_assets_cpp})
+# Shipped worlds, presets and scripts by name (io/data_dirs.hpp): the source tree's, or the
+# installed copy.
+target_compile_definitions(harmex_io PRIVATE
+  HARMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HARMEX_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/harmex")
 
 add_library(harmex INTERFACE)
 add_library(harmex::harmex ALIAS harmex)
@@ -131,9 +138,6 @@ file(GLOB HARMEX_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/harmex
 add_executable(harmex_cli ${HARMEX_APP_SOURCES})
 set_target_properties(harmex_cli PROPERTIES OUTPUT_NAME harmex
                                             RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_compile_definitions(harmex_cli PRIVATE
-  HARMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  HARMEX_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/harmex")
 target_link_libraries(harmex_cli PRIVATE harmex::harmex CLI11::CLI11 harmex_options)
 install(TARGETS harmex_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY worlds DESTINATION ${CMAKE_INSTALL_DATADIR}/harmex)
@@ -150,6 +154,33 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/harmexConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/harmexConfig.cmake ${PROJECT_BINARY_DIR}/harmexConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/harmex)
+
+# --- The Python module: `import harmex` (python/) ----------------------------------------
+# Debian's interpreter by default (python3-numpy and python3-pytest are its packages; a
+# python3 earlier on PATH may not see them). Not in the sanitizer build: an ASan-built
+# extension only imports into a python3 with libasan preloaded, so that build leaves the
+# module and its tests out.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the harmex module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development)
+set(_pybind11_found OFF)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(_pybind11_found ON)
+  endif()
+endif()
+option(HARMEX_BUILD_PYTHON "Build the harmex Python module (pybind11)" ${_pybind11_found})
+if(HARMEX_BUILD_PYTHON AND HARMEX_SANITIZE)
+  message(STATUS "harmex: HARMEX_SANITIZE is on: the Python module and its tests are left out")
+elseif(HARMEX_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "HARMEX_BUILD_PYTHON needs pybind11 and Python 3 (Debian: pybind11-dev "
+                        "python3-dev, scripts/install-deps)")
+  endif()
+  add_subdirectory(python)
+endif()
 
 # --- Tests and benchmarks ----------------------------------------------------------------------
 if(HARMEX_BUILD_TESTS)

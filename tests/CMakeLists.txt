@@ -76,3 +76,26 @@ add_test(NAME view_browser_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view/view_browser_test.py
                  $<TARGET_FILE:harmex_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(view_browser_test PROPERTIES TIMEOUT 600 LABELS slow)
+
+# The Python module's tests (tests/python, pytest) and the notebook-style example on the tiny
+# world, with Debian's python3 and the module from the build tree (python/CMakeLists.txt;
+# not built under HARMEX_SANITIZE). HARMEX_CLI is the CLI the tests compare runs with.
+if(TARGET harmex_python)
+  set(_python_env
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "HARMEX_CLI=$<TARGET_FILE:harmex_cli>"
+    "HARMEX_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "HARMEX_SHARED_DATA_DIR=${HARMEX_SHARED_DATA_DIR}"
+    "PYTHONDONTWRITEBYTECODE=1")
+  add_test(NAME python_tests
+           COMMAND ${Python3_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/python -q
+                   -p no:cacheprovider
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${_python_env}" TIMEOUT 300)
+  add_test(NAME python_example
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/explore_in_python.py
+                   --world ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_room.yaml
+                   --out ${PROJECT_BINARY_DIR}/python_example
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_example PROPERTIES ENVIRONMENT "${_python_env}" TIMEOUT 300)
+endif()

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "harmex/io/config.hpp"
+#include "harmex/io/data_dirs.hpp"
 
 namespace harmex::cli {
 
@@ -43,25 +44,12 @@ void add_settings_options(CLI::App& cmd, SettingsOptions& o);
 std::vector<std::string> apply_settings_options(const SettingsOptions& o, io::RunConfig& config,
                                                 const std::vector<std::string>& only_sections = {});
 
-/// Resolves a world argument: an existing file path, or the name of a shipped world
-/// (`office` -> <worlds dir>/office.yaml). Throws harmex::IoError if neither exists.
-std::string resolve_world(const std::string& name_or_path);
-
-/// Resolves a --preset argument: an existing settings file, or the name of a shipped preset
-/// (`paper` -> <configs dir>/paper.yaml). Throws InvalidArgument (exit 2), one line naming
-/// --preset and the shipped presets, if neither exists.
-std::string resolve_preset(const std::string& name_or_path);
-
-/// The folder of shipped presets (the source tree's configs/, or the installed copy).
-std::string configs_dir();
-
-/// The shipped presets' names (configs/*.yaml without the extension), sorted.
-std::vector<std::string> preset_names();
-
-/// The folder of shipped worlds (the source tree's worlds/, or the installed copy).
-std::string worlds_dir();
-
-/// The folder of the plot scripts (scripts/ in the source tree, or the installed copy).
-std::string scripts_dir();
+// Shipped worlds, presets and scripts by name (io/data_dirs.hpp).
+using io::configs_dir;
+using io::preset_names;
+using io::resolve_preset;
+using io::resolve_world;
+using io::scripts_dir;
+using io::worlds_dir;
 
 }  // namespace harmex::cli

@@ -14,20 +14,12 @@
 
 #include "commands.hpp"
 #include "harmex/core/error.hpp"
-#include "harmex/core/seeded_random.hpp"
-#include "harmex/explore/explorer.hpp"
 #include "harmex/io/config.hpp"
 #include "harmex/io/run_folder.hpp"
+#include "harmex/io/simulated_run.hpp"
 #include "harmex/io/view_page.hpp"
 #include "harmex/io/world_file.hpp"
 #include "harmex/plan/make_planner.hpp"
-#include "harmex/sim/depth_camera.hpp"
-#include "harmex/sim/ground_truth.hpp"
-#include "harmex/sim/stereo_camera.hpp"
-#include "harmex/sim/world.hpp"
-#include "harmex/sources/faulty_depth_source.hpp"
-#include "harmex/sources/sim_depth_source.hpp"
-#include "harmex/sources/stereo_depth_source.hpp"
 #include "harmex/sources/vo_stereo_source.hpp"
 
 namespace harmex::cli {
@@ -183,49 +175,6 @@ io::RunConfig run_config(const ExploreOptions& o, const CLI::App& cmd, const sim
   return c;
 }
 
-/// A FaultyDepthSource that owns the source it wraps.
-class FaultySource : public sources::FaultyDepthSource {
- public:
-  FaultySource(std::unique_ptr<explore::DepthSource> inner, const sources::SensorFaultParams& p)
-      : FaultyDepthSource(*inner, p), owned_(std::move(inner)) {}
-
- private:
-  std::unique_ptr<explore::DepthSource> owned_;
-};
-
-/// The sensor: the depth camera, or rendered stereo with true or VO poses. Stereo depth is
-/// integrated at the camera's width x height (downsampled from the stereo images).
-std::unique_ptr<explore::DepthSource> make_clean_source(const ExploreOptions& o,
-                                                        const io::RunConfig& c,
-                                                        sim::DepthCamera& camera,
-                                                        sim::StereoCamera& stereo_camera,
-                                                        sources::VoStereoSource*& vo_source) {
-  if (o.sensor == "depth") return std::make_unique<sources::SimDepthSource>(camera);
-  if (o.pose == "true") {
-    return std::make_unique<sources::StereoDepthSource>(
-        stereo_camera, c.camera.width, c.camera.height, c.camera.max_range_m, c.stereo);
-  }
-  sources::VoStereoParams vp = c.vo;
-  vp.depth = c.stereo;
-  auto vo = std::make_unique<sources::VoStereoSource>(stereo_camera, c.camera.width,
-                                                      c.camera.height, c.camera.max_range_m, vp);
-  vo_source = vo.get();
-  return vo;
-}
-
-/// The sensor, with the injected faults of c.faults wrapped around it if any are on. Their
-/// draws take the run's seed plus faults.seed.
-std::unique_ptr<explore::DepthSource> make_source(const ExploreOptions& o, const io::RunConfig& c,
-                                                  sim::DepthCamera& camera,
-                                                  sim::StereoCamera& stereo_camera,
-                                                  sources::VoStereoSource*& vo_source) {
-  auto clean = make_clean_source(o, c, camera, stereo_camera, vo_source);
-  if (!c.faults.any()) return clean;
-  sources::SensorFaultParams f = c.faults;
-  f.seed = stream_seed(o.seed + c.faults.seed, "faults");
-  return std::make_unique<FaultySource>(std::move(clean), f);
-}
-
 void print_vo_stats(std::ostream& os, const sources::VoSourceStats& v) {
   os << "  " << std::left << std::setw(28) << "vo frames (failed)"
      << " " << std::to_string(v.frames) + " (" + std::to_string(v.failed_frames) + ")"
@@ -243,80 +192,25 @@ void print_vo_stats(std::ostream& os, const sources::VoSourceStats& v) {
      << " " << (why.empty() ? "none" : why) << "\n";
 }
 
-io::RunInfo run_info(const ExploreOptions& o, const sim::WorldSpec& spec,
-                     const std::string& world_file) {
-  io::RunInfo info;
-  info.world = spec.name;
-  info.world_file = world_file;
-  info.planner = o.planner;
-  info.mode = spec.mode_2d ? "2d" : "3d";
-  info.seed = o.seed;
-  info.sensor = o.sensor;
-  info.pose = o.pose;
-  info.resolution_m = spec.resolution_m;
-  info.bounds = spec.bounds;
-  info.start_position = spec.start.position;
-  info.start_yaw_deg = spec.start.yaw_deg;
-  info.start_pitch_deg = spec.start.pitch_deg;
-  return info;
-}
-
-/// The world's start pose, or the one --start, --yaw and --pitch give: inside the bounds,
-/// not inside a solid and in the free space reachable from the world's own start (`truth`
-/// is flood-filled from it), or an InvalidArgument (exit 2) that says which. A start in a
-/// closed pocket would explore the pocket and be scored against the world.
-void override_start(const ExploreOptions& o, const sim::World& world, const sim::GroundTruth& truth,
-                    sim::WorldSpec& spec) {
-  if (o.yaw_deg) spec.start.yaw_deg = *o.yaw_deg;
-  if (o.pitch_deg) spec.start.pitch_deg = *o.pitch_deg;
-  if (o.start.empty()) return;
-  const Eigen::Vector3d p(o.start[0], o.start[1], o.start[2]);
-  std::ostringstream at;
-  at << "--start: (" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  if (!p.allFinite() || !spec.bounds.contains(p)) {
-    throw InvalidArgument(at.str() + " is outside the world's bounds");
-  }
-  if (world.is_inside_solid(p)) throw InvalidArgument(at.str() + " is inside a solid");
-  if ((truth.flags(truth.index_of(p)) & sim::GroundTruth::kReachable) == 0) {
-    throw InvalidArgument(at.str() + " is in free space not connected to the world's start");
-  }
-  spec.start.position = p;
-}
-
 int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
   // From the start: a SIGINT while the world loads stops the run at its first scan.
   const SigintScope sigint;
   check_sensor_options(o);
   const std::string world_file = resolve_world(o.world);
-  sim::WorldSpec spec = io::load_world(world_file);
+  const sim::WorldSpec spec = io::load_world(world_file);
   const io::RunConfig config = run_config(o, cmd, spec);
-  spec.mode_2d = config.explorer.mode_2d;
-  spec.camera = config.camera;
-  const sim::World world = sim::World::build(spec);
-  // The ground truth is the world's as its file gives it: flood-filled from its own start.
-  const sim::GroundTruth truth(world);
-  override_start(o, world, truth, spec);
-  sim::DepthCamera camera(world, spec.camera, o.seed);
-  sim::StereoCamera stereo_camera(world, spec.camera, o.seed);
-  sources::VoStereoSource* vo_source = nullptr;
-  const auto source = make_source(o, config, camera, stereo_camera, vo_source);
-
-  plan::PlannerConfig pc;
-  pc.intrinsics = spec.camera.intrinsics();
-  pc.max_range_m = spec.camera.max_range_m;
-  pc.seed = o.seed;
-  const auto planner = plan::make_planner(o.planner, pc, config.planners);
-
-  explore::ExplorerParams params = config.explorer;
-  params.map.resolution_m = spec.resolution_m;
-  params.bounds = spec.bounds;
-
-  const io::RunInfo info = run_info(o, spec, world_file);
-  const std::string out =
-      !o.out.empty() ? o.out
-                     : "runs/" + spec.name + "-" + o.planner + "-" + std::to_string(o.seed) +
-                           (spec.mode_2d ? "-2d" : "") + (o.sensor == "stereo" ? "-stereo" : "") +
-                           (o.pose == "vo" ? "-vo" : "");
+  io::SimulatedRun sim_run(spec, config, {o.planner, o.seed, o.sensor, o.pose});
+  std::optional<Eigen::Vector3d> start;
+  if (!o.start.empty()) start = Eigen::Vector3d(o.start[0], o.start[1], o.start[2]);
+  sim_run.set_start(start, o.yaw_deg, o.pitch_deg, "--start");
+  const auto planner = plan::make_planner(o.planner, sim_run.planner_config(), config.planners);
+  const io::RunInfo info = sim_run.info(world_file);
+  const bool mode_2d = sim_run.spec().mode_2d;
+  const std::string out = !o.out.empty() ? o.out
+                                         : "runs/" + spec.name + "-" + o.planner + "-" +
+                                               std::to_string(o.seed) + (mode_2d ? "-2d" : "") +
+                                               (o.sensor == "stereo" ? "-stereo" : "") +
+                                               (o.pose == "vo" ? "-vo" : "");
 
   const bool tty = isatty(STDOUT_FILENO) != 0;
   explore::ProgressCallback progress;
@@ -330,13 +224,8 @@ int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
       }
     };
   }
-  explore::Explorer explorer(params, *source, *planner, [&truth](const map::OccupancyMap& m) {
-    const sim::Coverage c = truth.coverage(m);
-    return explore::CoverageSample{c.surface_fraction, c.volume_fraction};
-  });
-  explorer.set_stop_request([] { return interrupt_requested != 0; });
   const explore::ExplorationResult result =
-      explorer.run(spec.start.position, spec.start.yaw_deg, spec.start.pitch_deg, progress);
+      sim_run.run(*planner, progress, [] { return interrupt_requested != 0; });
   if (!o.quiet && tty) std::cout << "\n";
   // The settings that reproduce this run, then the run folder (metrics.json last).
   std::error_code ec;
@@ -345,7 +234,9 @@ int run_explore(const ExploreOptions& o, const CLI::App& cmd) {
   io::save_config(out + "/config.yaml", config);
   io::write_run_folder(out, info, result);
   if (!o.quiet) print_summary(std::cout, info, result, out);
-  if (!o.quiet && vo_source != nullptr) print_vo_stats(std::cout, vo_source->stats());
+  if (!o.quiet && sim_run.vo_source() != nullptr) {
+    print_vo_stats(std::cout, sim_run.vo_source()->stats());
+  }
   // 128 + SIGINT, as a shell reports a process that SIGINT ended; the folder is complete.
   if (result.termination == explore::Termination::kInterrupted) return 130;
   if (o.report) {
