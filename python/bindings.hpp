@@ -51,6 +51,10 @@ py::array_t<bool> mask_array(const map::GridGeometry& geometry,
 /// An array's shape as Python writes it: "(96, 128)".
 std::string shape_text(const py::array& a);
 
+/// A file name given as a str or an os.PathLike (pathlib.Path); InvalidArgument naming
+/// `what` for anything else.
+std::string path_text(const py::handle& obj, const std::string& what);
+
 /// A RunConfig setting's value as the text apply_settings reads (a bool as true/false).
 std::string setting_text(const py::handle& value);
 

@@ -143,6 +143,15 @@ py::array_t<bool> mask_array(const map::GridGeometry& geometry,
   return a;
 }
 
+std::string path_text(const py::handle& obj, const std::string& what) {
+  if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
+  if (py::hasattr(obj, "__fspath__")) {
+    const py::object text = obj.attr("__fspath__")();
+    if (py::isinstance<py::str>(text)) return text.cast<std::string>();
+  }
+  throw InvalidArgument(what + ": expected a file name (str or os.PathLike)");
+}
+
 std::string setting_text(const py::handle& value) {
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();

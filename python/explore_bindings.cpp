@@ -194,7 +194,7 @@ PyExploration run_explore(const py::object& world_arg, const py::object& planner
     spec = w.spec;
     world_file = w.file;
   } else {
-    world_file = io::resolve_world(world_arg.cast<std::string>());
+    world_file = io::resolve_world(path_text(world_arg, "world"));
     spec = io::load_world(world_file);
   }
   // The settings as `harmex explore` layers them: the defaults, the world's, the preset, the
@@ -353,9 +353,14 @@ void init_explore(py::module_& m) {
       .def_property_readonly(
           "config", [](const PyExploration& e) { return io::dump_config(e.config); },
           "The settings used, as a settings file (config.yaml).")
-      .def("write", &write_folder, "dir"_a,
-           "Writes the run folder as `harmex explore --out` does (metrics.json, path.csv, "
-           "trace.csv, map.bt, cloud.ply, scans.bin, config.yaml).")
+      .def(
+          "write",
+          [](const PyExploration& e, const py::handle& dir) {
+            write_folder(e, path_text(dir, "dir"));
+          },
+          "dir"_a,
+          "Writes the run folder as `harmex explore --out` does (metrics.json, path.csv, "
+          "trace.csv, map.bt, cloud.ply, scans.bin, config.yaml).")
       .def("__repr__", [](const PyExploration& e) {
         std::ostringstream s;
         s << "Exploration(world='" << e.info.world << "', planner='" << e.info.planner

@@ -160,8 +160,20 @@ void init_map(py::module_& m) {
            "prob_hit"_a = map::MapParams{}.prob_hit, "prob_miss"_a = map::MapParams{}.prob_miss,
            "clamp_min"_a = map::MapParams{}.clamp_min, "clamp_max"_a = map::MapParams{}.clamp_max,
            "occupancy_threshold"_a = map::MapParams{}.occupancy_threshold, "discretize"_a = false)
-      .def_static("load", &OccupancyMap::load, "path"_a, "Loads a .bt or .ot OctoMap file.")
-      .def("save", &OccupancyMap::save, "path"_a, "Writes .bt or .ot by the extension.")
+      .def_static(
+          "load",
+          [](const py::handle& path) {
+            const std::string file = path_text(path, "path");
+            py::gil_scoped_release release;
+            return OccupancyMap::load(file);
+          },
+          "path"_a, "Loads a .bt or .ot OctoMap file.")
+      .def(
+          "save",
+          [](const OccupancyMap& self, const py::handle& path) {
+            self.save(path_text(path, "path"));
+          },
+          "path"_a, "Writes .bt or .ot by the extension.")
       .def_property_readonly("resolution_m", &OccupancyMap::resolution_m)
       .def_property_readonly("num_leaves", &OccupancyMap::num_leaves)
       .def_property_readonly("integration_ops", &OccupancyMap::integration_ops,

@@ -32,9 +32,10 @@ void init_sim(py::module_& m) {
   py::class_<PyWorld, std::shared_ptr<PyWorld>>(m, "World",
                                                 "A simulated world: a world file's solids as an "
                                                 "Embree scene, its bounds, start and camera.")
-      .def(py::init([](const std::string& name_or_path) {
+      .def(py::init([](const py::handle& name_or_path) {
+             const std::string name = path_text(name_or_path, "world");
              py::gil_scoped_release release;
-             return std::make_shared<PyWorld>(name_or_path);
+             return std::make_shared<PyWorld>(name);
            }),
            "name_or_path"_a,
            "Loads a world file (YAML), or a shipped world by name ('paper_room').")
@@ -118,9 +119,10 @@ void init_sim(py::module_& m) {
 
   m.def(
       "load_world",
-      [](const std::string& name_or_path) {
+      [](const py::handle& name_or_path) {
+        const std::string name = path_text(name_or_path, "world");
         py::gil_scoped_release release;
-        return std::make_shared<PyWorld>(name_or_path);
+        return std::make_shared<PyWorld>(name);
       },
       "name_or_path"_a, "World(name_or_path).");
   m.def("worlds_dir", &io::worlds_dir, "The folder of shipped worlds.");

@@ -15,6 +15,8 @@ Errors are ``harmex.Error`` (``InvalidArgument`` and ``ParseError`` are ValueErr
 ``IoError`` an OSError), with the library's one-line messages.
 """
 
+import os
+
 from ._harmex import *  # noqa: F401,F403
 from ._harmex import _explore
 
@@ -75,10 +77,14 @@ def explore(world, planner="harmonic", seed=0, *, settings=None, preset=None, co
                 "planner: expected a planner's name, a callable or an object with a plan method")
         name = planner_name or getattr(planner, "name", None) or getattr(
             planner, "__name__", None) or type(planner).__name__
+        if callable(name):
+            name = name()
         name = f"python:{name}"
         planner = fn
-    result = _explore(world, planner, name, seed, pairs, preset or "", config or "", sensor,
-                      pose, start, yaw_deg, pitch_deg, progress)
+    preset = os.fspath(preset) if preset is not None else ""
+    config = os.fspath(config) if config is not None else ""
+    result = _explore(world, planner, name, seed, pairs, preset, config, sensor, pose, start,
+                      yaw_deg, pitch_deg, progress)
     if out is not None:
-        result.write(str(out))
+        result.write(out)
     return result

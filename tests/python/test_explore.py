@@ -4,6 +4,7 @@ errors bad input raises."""
 
 import json
 import os
+import pathlib
 import signal
 import threading
 import time
@@ -42,7 +43,7 @@ def test_explore_gives_the_clis_run(cli, tiny_room, tmp_path, planner, seed):
 
 
 def test_the_run_folder_is_the_clis(tiny_room, tmp_path):
-    run = harmex.explore(harmex.World(tiny_room), planner="nearest-frontier",
+    run = harmex.explore(harmex.World(pathlib.Path(tiny_room)), planner="nearest-frontier",
                          out=tmp_path / "run")
     written = json.loads((tmp_path / "run" / "metrics.json").read_text())
     assert without_times(written) == without_times(run.metrics)
@@ -119,7 +120,7 @@ def test_python_planner_errors_reach_the_caller(tiny_room):
 
 
 def test_settings_and_their_errors(tiny_room):
-    run = harmex.explore(tiny_room, planner="harmonic", explorer__max_scans=3)
+    run = harmex.explore(pathlib.Path(tiny_room), planner="harmonic", explorer__max_scans=3)
     assert run.termination == "max_scans" and run.metrics["scans"] == 3
     run = harmex.explore(tiny_room, settings={"explorer.max_scans": 2, "explorer.mode_2d": True})
     assert run.metrics["scans"] == 2 and run.metrics["mode"] == "2d"
@@ -143,15 +144,15 @@ def test_progress_is_reported_after_every_scan(tiny_room):
     assert seen[-1]["path_length_m"] == pytest.approx(run.metrics["path_length_m"])
 
 
-def test_the_loop_runs_without_the_gil(tiny_room):
+def test_the_loop_runs_without_the_gil():
     """While explore runs in a thread, the main thread keeps running Python: it would stall
-    for the whole run if the loop held the GIL."""
+    for the whole run (about a second on paper_room) if the loop held the GIL."""
     done = threading.Event()
     result = {}
 
     def work():
         t0 = time.perf_counter()
-        result["run"] = harmex.explore(tiny_room, planner="harmonic")
+        result["run"] = harmex.explore("paper_room", planner="harmonic")
         result["duration"] = time.perf_counter() - t0
         done.set()
 

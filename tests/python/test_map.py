@@ -1,6 +1,9 @@
 """The occupancy map and the dense grid from Python: integrating a depth image, queries,
 files, grids and frontier cells, and the errors bad input raises."""
 
+import os
+import pathlib
+
 import numpy as np
 import pytest
 
@@ -153,3 +156,37 @@ def test_grid_from_an_array():
         harmex.DenseGrid(np.zeros((2, 2, 2), np.float32))
     with pytest.raises(harmex.InvalidArgument, match="3-D"):
         harmex.DenseGrid(np.zeros((2, 2), np.uint8))
+
+
+def test_ot_files_round_trip_too(tmp_path):
+    m, _ = wall_map(1.0)
+    path = tmp_path / "wall.ot"
+    m.save(path)  # a path-like works as well as a str
+    loaded = harmex.OccupancyMap.load(path)
+    assert loaded.state_at((1.1, 0.1, 0.1)) == harmex.OCCUPIED
+    assert loaded.state_at((0.5, 0.1, 0.1)) == harmex.FREE
+
+
+def test_the_real_geb079_map(tmp_path):
+    """The Freiburg building 079 OctoMap (data/octomap): loads, resamples, and its harmonic
+    field from a free cell in the corridor leads to a frontier."""
+    data = pathlib.Path(os.environ.get("HARMEX_SHARED_DATA_DIR",
+                                       pathlib.Path(__file__).resolve().parents[2] / "data"))
+    m = harmex.OccupancyMap.load(str(data / "octomap" / "geb079.bt"))
+    assert m.resolution_m == pytest.approx(0.08, abs=1e-6)
+    occupied = m.occupied_centers()
+    assert len(occupied) > 10000
+    assert (m.states_at(occupied[::97]) == harmex.OCCUPIED).all()
+    grid = m.grid(coarsen_levels=1)
+    assert grid.cell_m == pytest.approx(0.16, abs=1e-6)
+    states = grid.states
+    free = np.argwhere(states == harmex.FREE)
+    centers = free * grid.cell_m + grid.origin_m + 0.5 * grid.cell_m
+    sensor = centers[np.argmin(np.linalg.norm(centers - (10.0, 0.0, 1.0), axis=1))]
+    plan = harmex.harmonic_plan(grid, sensor)
+    assert plan.reached_frontier, plan.status
+    phi = plan.phi
+    # To the solve's accuracy (a relative residual of 1e-6): far from the sensor phi is ~0.
+    assert np.nanmin(phi) >= -1e-12 and np.nanmax(phi) == 1.0
+    assert plan.summary["interior_cells"] > 50000
+    assert tuple(plan.target_cell) in set(map(tuple, grid.frontier_cells()))
