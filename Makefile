@@ -43,7 +43,7 @@ bench-full: build
 	scripts/run-bench-full $(BUILD_DIR)
 
 format:
-	@find include src apps tests bench -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
+	@find include src apps tests bench python -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR)
