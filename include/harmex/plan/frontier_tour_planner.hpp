@@ -48,8 +48,9 @@ struct FrontierTourPlannerParams {
   /// fifth). In (0, 1].
   double replan_seen_fraction = 0.2;
   /// Where the leg ends: the cluster's reachable cell nearest its centroid (true) or its
-  /// cell nearest the sensor by path (false).
-  bool arrive_at_centre = false;
+  /// cell nearest the sensor by path (false). The centre, chosen on the tuning set of
+  /// worlds (README, "Planners against the limit"): the shorter paths and fewer scans.
+  bool arrive_at_centre = true;
   OpenTourParams tour;
   /// The leg's solve and streamline (the harmonic planner's defaults; the tracer is flux).
   field::SolverParams solver = exploration_solver_params();
