@@ -48,7 +48,7 @@ namespace fs = std::filesystem;
 
 struct BenchOptions {
   std::vector<std::string> worlds;
-  std::vector<std::string> planners = {"harmonic", "frontier", "nearest-frontier"};
+  std::vector<std::string> planners = plan::planner_names();
   int seeds = 5;
   int starts = 0;          // 0: the world's own start
   std::uint64_t seed = 0;  // the start draws and the bootstrap

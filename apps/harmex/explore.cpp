@@ -53,7 +53,7 @@ class SigintScope {
 
 struct ExploreOptions {
   std::string world = "paper_room";
-  std::string planner = "harmonic";
+  std::string planner = "frontier-tour";
   std::uint64_t seed = 0;
   SettingsOptions settings;   ///< --config, --set
   std::vector<double> start;  ///< --start X Y Z: overrides the world's start position

@@ -39,14 +39,15 @@ def _setting_text(value):
     return str(value)
 
 
-def explore(world, planner="harmonic", seed=0, *, settings=None, preset=None, config=None,
+def explore(world, planner="frontier-tour", seed=0, *, settings=None, preset=None, config=None,
             sensor="depth", pose="true", start=None, yaw_deg=None, pitch_deg=None,
             out=None, progress=None, planner_name=None, **keys):
     """Explores a simulated world until no reachable frontier is left, as ``harmex explore``.
 
     world: a ``World``, a world file or a shipped world's name.
     planner: a C++ planner's name (``planner_names()``: harmonic, frontier,
-        nearest-frontier), or a Python planner: a callable (or an object with a ``plan``
+        nearest-frontier, gain-field, frontier-tour; the default is ``harmex explore``'s),
+        or a Python planner: a callable (or an object with a ``plan``
         method) taking a ``PlanRequest`` and returning a target cell (3 integers; the loop
         goes there by A* and looks into its unknown side), a path ((N, 3) floats from the
         sensor, in free cells) or None (no target: the run ends ``unreachable_frontiers``).

@@ -29,11 +29,11 @@ namespace harmex::io {
 
 /// What a run is, beside its settings (the CLI's --planner, --seed, --sensor, --pose).
 struct RunSetup {
-  std::string planner = "harmonic";  ///< the planner's name (RunInfo::planner)
-  std::uint64_t seed = 0;            ///< every random choice: the camera's noise, the faults,
-                                     ///< the frontier planner's draws
-  std::string sensor = "depth";      ///< depth (the simulator's depth camera) or stereo
-  std::string pose = "true";         ///< true (the simulator's) or vo (visual odometry)
+  std::string planner = "frontier-tour";  ///< the planner's name (RunInfo::planner)
+  std::uint64_t seed = 0;                 ///< every random choice: the camera's noise, the faults,
+                                          ///< the frontier planner's draws
+  std::string sensor = "depth";           ///< depth (the simulator's depth camera) or stereo
+  std::string pose = "true";              ///< true (the simulator's) or vo (visual odometry)
 
   /// Throws InvalidArgument naming the bad field ("sensor: expected depth or stereo, ...").
   void validate() const;
