@@ -14,6 +14,7 @@ option(HARMEX_WERROR "Treat warnings as errors" OFF)
 option(HARMEX_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(HARMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HARMEX_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HARMEX_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/run-fuzz)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -50,6 +51,24 @@ if(HARMEX_SANITIZE)
     $<BUILD_INTERFACE:-fsanitize=address,undefined>)
 endif()
 install(TARGETS harmex_options EXPORT harmexTargets)
+
+# The fuzz build (make fuzz, scripts/run-fuzz): every translation unit carries libFuzzer's
+# coverage instrumentation and ASan + UBSan, so the readers in the library are what is
+# explored; the fuzz targets themselves link libFuzzer's main (fuzz/CMakeLists.txt).
+if(HARMEX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HARMEX_FUZZ=ON needs clang (libFuzzer), but the C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}): configure a separate "
+                        "build with -DCMAKE_CXX_COMPILER=clang++-16 (Debian: clang-16 "
+                        "libclang-rt-16-dev)")
+  endif()
+  if(HARMEX_SANITIZE)
+    message(FATAL_ERROR "HARMEX_FUZZ=ON already builds with ASan and UBSan: leave HARMEX_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # --- The library: one static library per stage of the loop; the arrows point one way ----
 # core <- map <- field <- plan (streamline, A*, the planners) <- explore (the loop);
@@ -158,4 +177,7 @@ if(HARMEX_BUILD_TESTS)
 endif()
 if(HARMEX_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(HARMEX_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -5,7 +5,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 HARMEX := $(BUILD_DIR)/bin/harmex
 
-.PHONY: all deps configure build explore test test-asan bench bench-full format clean
+.PHONY: all deps configure build explore test test-asan fuzz bench bench-full format clean
 
 all: build
 
@@ -33,6 +33,13 @@ test-asan: deps
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  HARMEX_SANITIZED=1 ctest --test-dir $(ASAN_DIR) --output-on-failure -j$(JOBS)
 
+# The libFuzzer targets of fuzz/ (the readers), built with clang++-16 under ASan and UBSan in
+# build-fuzz, FUZZ_SECONDS (60) each; crashes go to fuzz/crashes/<target>/. Skipped, with a
+# message, where clang++-16 is missing.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) scripts/run-fuzz
+
 bench: build
 	scripts/run-bench $(BUILD_DIR)
 
@@ -43,7 +50,7 @@ bench-full: build
 	scripts/run-bench-full $(BUILD_DIR)
 
 format:
-	@find include src apps tests bench -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
+	@find include src apps tests bench fuzz -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) $(ASAN_DIR)
+	rm -rf $(BUILD_DIR) $(ASAN_DIR) build-fuzz

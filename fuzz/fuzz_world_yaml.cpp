@@ -1,0 +1,12 @@
+// libFuzzer target: harmex::fuzz::world_yaml (fuzz/world_yaml.hpp) on each input. Anything but a
+// harmex::Error escaping, a crash, a sanitizer report, a hang or an allocation past -rss_limit_mb
+// is a bug.
+#include <cstddef>
+#include <cstdint>
+
+#include "world_yaml.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  (void)harmex::fuzz::world_yaml(data, size);
+  return 0;
+}
