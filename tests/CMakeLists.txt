@@ -60,6 +60,10 @@ target_sources(harmex_test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/harmex/bench_
                                         ${PROJECT_SOURCE_DIR}/apps/harmex/process_pool.cpp)
 target_include_directories(harmex_test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/harmex)
 
+# The fuzz targets' inputs (fuzz/corpus and tests/data/fuzz_regressions) replayed through the
+# same code the libFuzzer targets run: fuzz/<target>.hpp, header-only, so GCC builds it too.
+target_include_directories(harmex_test_io PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+
 # The plot scripts' self-test: `harmex explore` and a small `harmex bench` on tiny worlds,
 # their folders through scripts/plot_run.py and plot_bench.py, with checks on the PNGs.
 # Debian's python3 (python3-matplotlib, numpy).

@@ -24,6 +24,118 @@ octomap::point3d to_octo(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
+/// OctoMap's header reader (protected in AbstractOcTree): "id", "size", "res" up to "data".
+struct OctreeHeader : octomap::AbstractOcTree {
+  using octomap::AbstractOcTree::readHeader;
+};
+
+/// Walks the nodes of an OctoMap file's data the way OctoMap's readers will, counting them.
+/// Those readers recurse into every child the bytes announce with no bound on the depth and
+/// none at the end of the data (fuzz/fuzz_octomap found an .ot whose bytes give every node
+/// children run for minutes, and reads past the end leave the child masks uninitialised), so
+/// the walk stops at OctoMap's 16 levels, the end of the bytes and the header's node count.
+class OctreeLayout {
+ public:
+  OctreeLayout(const std::string& bytes, std::size_t pos, std::uint64_t max_nodes)
+      : bytes_(bytes), pos_(pos), max_nodes_(max_nodes) {}
+
+  /// A .bt node: two bytes of 2-bit child codes (01 occupied leaf, 10 free leaf, 11 inner
+  /// node, 00 none), then the inner children in order. Returns what is wrong, or "".
+  std::string binary_node(int depth) {
+    if (pos_ + 2 > bytes_.size()) return truncated();
+    const unsigned codes =
+        static_cast<unsigned char>(bytes_[pos_]) |
+        (static_cast<unsigned>(static_cast<unsigned char>(bytes_[pos_ + 1])) << 8);
+    pos_ += 2;
+    for (int i = 0; i < 8; ++i) {
+      if (((codes >> (2 * i)) & 3U) != 0U && ++nodes_ > max_nodes_) return too_many();
+    }
+    for (int i = 0; i < 8; ++i) {
+      if (((codes >> (2 * i)) & 3U) != 3U) continue;
+      if (depth + 1 >= kTreeDepth) return too_deep();
+      if (std::string why = binary_node(depth + 1); !why.empty()) return why;
+    }
+    return {};
+  }
+
+  /// An .ot node of an OcTree: its float log-odds, a byte with a bit per child, then the
+  /// children in order.
+  std::string full_node(int depth) {
+    if (++nodes_ > max_nodes_) return too_many();
+    if (pos_ + sizeof(float) + 1 > bytes_.size()) return truncated();
+    const auto children = static_cast<unsigned char>(bytes_[pos_ + sizeof(float)]);
+    pos_ += sizeof(float) + 1;
+    for (int i = 0; i < 8; ++i) {
+      if ((children & (1U << i)) == 0U) continue;
+      if (depth >= kTreeDepth) return too_deep();
+      if (std::string why = full_node(depth + 1); !why.empty()) return why;
+    }
+    return {};
+  }
+
+  std::uint64_t nodes() const { return nodes_; }
+
+ private:
+  static constexpr int kTreeDepth = 16;  // OctoMap's tree depth: leaves at depth 16
+
+  std::string truncated() const {
+    return "the node data ends at byte " + std::to_string(bytes_.size()) +
+           " in the middle of a node";
+  }
+  std::string too_many() const {
+    return "the node data holds more nodes than the header's size " + std::to_string(max_nodes_);
+  }
+  static std::string too_deep() { return "a node lies deeper than OctoMap's 16 levels"; }
+
+  const std::string& bytes_;
+  std::size_t pos_;
+  std::uint64_t max_nodes_;
+  std::uint64_t nodes_ = 0;
+};
+
+/// Checks an OctoMap file's first line, header and node layout before OctoMap reads it.
+/// Throws ParseError "<file>: <what is wrong> (expected ...)".
+void check_octree_layout(const std::string& path, const std::string& bytes, bool binary) {
+  const std::string first_line = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  const std::string kind = binary ? "binary OctoMap (.bt)" : "OctoMap (.ot)";
+  auto fail = [&](const std::string& what) {
+    throw ParseError(path + ": not a valid " + kind + " file: " + what);
+  };
+  std::istringstream s(bytes);
+  std::string line;
+  std::getline(s, line);
+  if (line.compare(0, first_line.size(), first_line) != 0) {
+    fail("the first line must start with '" + first_line + "'");
+  }
+  std::string id;
+  unsigned size = 0;
+  double res = 0.0;
+  if (!OctreeHeader::readHeader(s, id, size, res)) {
+    fail("the header must give id, size and res, then 'data'");
+  }
+  if (!(std::isfinite(res) && res > 0.0)) {
+    std::ostringstream r;
+    r << res;
+    fail("res must be a positive number of metres, got " + r.str());
+  }
+  if (!binary && id != "OcTree") fail("tree type '" + id + "' is not an occupancy OcTree");
+  const std::streamoff data = s.tellg();
+  if (data < 0) fail("the header must end with a 'data' line");
+  OctreeLayout layout(bytes, static_cast<std::size_t>(data), size);
+  // OctoMap reads a .bt's root only for a nonzero size, an .ot's always.
+  const std::string why =
+      binary ? (size > 0 ? layout.binary_node(0) : std::string()) : layout.full_node(0);
+  if (!why.empty()) fail(why);
+  if (binary && layout.nodes() + (size > 0 ? 1 : 0) != size) {
+    fail("the header's size " + std::to_string(size) + " does not match the " +
+         std::to_string(layout.nodes() + (size > 0 ? 1 : 0)) + " nodes of the data");
+  }
+  if (!binary && layout.nodes() != size) {
+    fail("the header's size " + std::to_string(size) + " does not match the " +
+         std::to_string(layout.nodes()) + " nodes of the data");
+  }
+}
+
 }  // namespace
 
 IntegrationStats& IntegrationStats::operator+=(const IntegrationStats& other) {
@@ -115,38 +227,38 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
     throw IoError(path + ": no such file");
   }
   const std::string ext = extension_of(path);
+  if (ext != ".bt" && ext != ".ot") {
+    throw IoError(path + ": unknown map extension '" + ext + "', expected .bt or .ot");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open for reading");
+  // Read the whole file first: OctoMap's reader does not detect a truncated body, so the
+  // layout is checked on the bytes before OctoMap parses them.
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw IoError(path + ": read failed");
+  const std::string bytes = buffer.str();
+  check_octree_layout(path, bytes, ext == ".bt");
+  std::istringstream stream(bytes);
   if (ext == ".bt") {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw IoError(path + ": cannot open for reading");
-    // Read the whole file first: OctoMap's reader does not detect a truncated body, so we
-    // check that the parser consumed a complete stream.
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const std::string bytes = buffer.str();
-    std::istringstream stream(bytes);
     auto tree = std::make_unique<octomap::OcTree>(0.1);
     const bool ok = tree->readBinary(stream);
-    if (!ok || stream.fail() || tree->getResolution() <= 0.0) {
+    if (!ok || stream.fail() || !(tree->getResolution() > 0.0)) {
       throw ParseError(path + ": not a valid or complete OctoMap binary (.bt) file");
     }
     return OccupancyMap(std::move(tree));
   }
-  if (ext == ".ot") {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw IoError(path + ": cannot open for reading");
-    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(in));
-    if (!abstract || in.fail()) {
-      throw ParseError(path + ": not a valid or complete OctoMap (.ot) file");
-    }
-    auto* octree = dynamic_cast<octomap::OcTree*>(abstract.get());
-    if (octree == nullptr) {
-      throw ParseError(path + ": tree type '" + abstract->getTreeType() +
-                       "' is not an occupancy OcTree");
-    }
-    abstract.release();
-    return OccupancyMap(std::unique_ptr<octomap::OcTree>(octree));
+  std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(stream));
+  if (!abstract || stream.fail()) {
+    throw ParseError(path + ": not a valid or complete OctoMap (.ot) file");
   }
-  throw IoError(path + ": unknown map extension '" + ext + "', expected .bt or .ot");
+  auto* octree = dynamic_cast<octomap::OcTree*>(abstract.get());
+  if (octree == nullptr) {
+    throw ParseError(path + ": tree type '" + abstract->getTreeType() +
+                     "' is not an occupancy OcTree");
+  }
+  abstract.release();
+  return OccupancyMap(std::unique_ptr<octomap::OcTree>(octree));
 }
 
 void OccupancyMap::save(const std::string& path) const {
@@ -173,9 +285,20 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
   octomap::Pointcloud cloud;
   cloud.reserve(points_world.size());
   octomap::KeySet end_voxels;
+  // OctoMap's traversal (computeRayKeys) divides by the beam's length in float: a beam of a
+  // few 1e-20 m that crosses a cell face gets an infinite direction and steps on until it
+  // overruns its 100000-key buffer (an assert, or a write past the end without one; found by
+  // fuzz/fuzz_scan_graph). No sensor measures such a beam: one shorter than 1 um is skipped,
+  // as a depth of 0 is.
+  constexpr double kMinBeamLength_m = 1e-6;
+  const octomap::point3d o = to_octo(origin);
+  auto too_short = [&](const octomap::point3d& q) {
+    const Eigen::Vector3d d(double(q.x()) - o.x(), double(q.y()) - o.y(), double(q.z()) - o.z());
+    return d.norm() < kMinBeamLength_m;
+  };
   for (const auto& p : points_world) {
     ++stats.rays;
-    if (!finite(p)) {
+    if (!finite(p) || too_short(to_octo(p))) {
       ++stats.skipped;
       continue;
     }
@@ -184,7 +307,7 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
     if (!params_.discretize || !tree_->coordToKeyChecked(q, key)) {
       cloud.push_back(q);
     } else if (end_voxels.insert(key).second) {
-      cloud.push_back(tree_->keyToCoord(key));
+      cloud.push_back(tree_->keyToCoord(key));  // in the sensor's own cell: no ray (same key)
     }
   }
   stats.traced_rays = cloud.size();

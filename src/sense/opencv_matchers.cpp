@@ -1,5 +1,7 @@
 #include "harmex/sense/opencv_matchers.hpp"
 
+#include <limits>
+
 #include <string>
 
 #include "harmex/core/error.hpp"
@@ -80,6 +82,13 @@ SgbmMatcher::SgbmMatcher(const SgbmParams& p) {
 cv::Mat SgbmMatcher::compute(const cv::Mat& left, const cv::Mat& right) {
   cv::Mat l, r, d;
   prepare_stereo_pair(left, right, "sgbm", l, r);
+  // A pair no wider than the disparity range has no pixel with a full range to search:
+  // OpenCV's MODE_SGBM returns it all invalid, but its 3-way mode sizes a buffer by width -
+  // num_disparities and hands the negative size to its allocator (found by fuzz/fuzz_stereo:
+  // an 11-pixel-wide pair at 16 disparities). Every mode answers as MODE_SGBM does.
+  if (l.cols <= matcher_->getNumDisparities()) {
+    return cv::Mat(l.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  }
   try {
     matcher_->compute(l, r, d);
   } catch (const cv::Exception& e) {

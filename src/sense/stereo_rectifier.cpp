@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -85,15 +86,25 @@ void StereoCalibration::validate() const {
   }
 }
 
-CameraCalibration load_euroc_camera(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": no such file");
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ)) throw IoError(path + ": cannot be opened");
-  } catch (const cv::Exception& e) {
-    throw ParseError(path + ": not a readable YAML file (" + e.err + ")");
+namespace {
+
+/// An image side as a whole number of pixels in [1, kMaxImageSide] (a double outside int's
+/// range must not reach the cast).
+constexpr int kMaxImageSide = 1 << 15;
+
+int image_side(double v, const std::string& file, const char* what) {
+  if (!(v >= 1.0 && v <= kMaxImageSide && v == std::floor(v))) {
+    std::ostringstream message;
+    message << file << ": field 'resolution' must be [width, height] in whole pixels in [1, "
+            << kMaxImageSide << "], got " << what << " " << v;
+    throw ParseError(message.str());
   }
+  return static_cast<int>(v);
+}
+
+CameraCalibration read_euroc_camera(const std::string& path) {
+  cv::FileStorage fs;
+  if (!fs.open(path, cv::FileStorage::READ)) throw IoError(path + ": cannot be opened");
   const std::string model = read_string(fs["camera_model"], path, "camera_model");
   if (model != "pinhole") {
     throw ParseError(path + ": camera_model must be 'pinhole', got '" + model + "'");
@@ -104,8 +115,8 @@ CameraCalibration load_euroc_camera(const std::string& path) {
   }
   CameraCalibration c;
   const auto res = read_numbers(fs["resolution"], path, "resolution", 2);
-  c.width = static_cast<int>(res[0]);
-  c.height = static_cast<int>(res[1]);
+  c.width = image_side(res[0], path, "width");
+  c.height = image_side(res[1], path, "height");
   const auto k = read_numbers(fs["intrinsics"], path, "intrinsics", 4);
   c.fx = k[0];
   c.fy = k[1];
@@ -127,6 +138,26 @@ CameraCalibration load_euroc_camera(const std::string& path) {
     throw ParseError(path + ": " + e.what());
   }
   return c;
+}
+
+}  // namespace
+
+CameraCalibration load_euroc_camera(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": no such file");
+  // OpenCV's YAML parser throws cv::Exception for most malformed files, but also
+  // std::length_error and others from inside it (found by fuzz/fuzz_euroc_calib): any of them
+  // is a file it could not read.
+  try {
+    return read_euroc_camera(path);
+  } catch (const Error&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw ParseError(path + ": not a readable YAML file (OpenCV: " + e.err + ")");
+  } catch (const std::exception& e) {
+    throw ParseError(path + ": not a readable YAML file (OpenCV's parser failed: " + e.what() +
+                     ")");
+  }
 }
 
 StereoCalibration load_euroc_stereo(const std::string& left_yaml, const std::string& right_yaml) {

@@ -270,6 +270,25 @@ TriangleMesh load_ply(const std::string& path) {
     }
   }
   if (!have_format) throw ParseError(path + ": header: missing 'format' line");
+  // Every item of an element with properties takes at least one byte of the data (a binary
+  // value, or an ASCII token), so a count the rest of the file cannot hold is an error before
+  // anything is reserved for it (found by fuzz/fuzz_mesh: 'element vertex 2000000000' in a
+  // short file reserved 48 GB); an element without properties takes no bytes and is skipped.
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_end = in.tellg();
+  in.seekg(data_start);
+  if (data_start < 0 || file_end < data_start || !in) {
+    throw ParseError(path + ": cannot find the data after the header");
+  }
+  const auto data_bytes = static_cast<std::uint64_t>(file_end - data_start);
+  for (const PlyElement& e : elements) {
+    if (!e.properties.empty() && e.count > data_bytes) {
+      throw ParseError(path + ": header: element " + e.name + " " + std::to_string(e.count) +
+                       ": more items than the " + std::to_string(data_bytes) +
+                       " bytes of data after the header can hold");
+    }
+  }
 
   TriangleMesh mesh;
   PlyReader reader(in, format, path);
@@ -292,6 +311,7 @@ TriangleMesh load_ply(const std::string& path) {
     if (is_face && !have_vertices) {
       throw ParseError(path + ": header: element face before element vertex");
     }
+    if (e.properties.empty()) continue;
     std::vector<int> polygon;
     for (std::size_t i = 0; i < e.count; ++i) {
       const std::string what = e.name + " " + std::to_string(i);

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "harmex/core/error.hpp"
+#include "harmex/map/occupancy_map.hpp"
 #include "sim/format.hpp"
 #include "sim/lattice.hpp"
 
@@ -89,32 +90,23 @@ class CerrCapture {
   std::streambuf* old_;
 };
 
-std::unique_ptr<octomap::OcTree> read_octree(const std::string& path) {
+/// The octree of an octomap solid, through the map module's checked reader (the layout is
+/// walked before OctoMap parses it: see OccupancyMap::load).
+map::OccupancyMap read_octree(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw IoError("cannot open '" + path + "' (no such file)");
   }
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".bt") {
-    auto tree = std::make_unique<octomap::OcTree>(0.1);
-    CerrCapture capture;
-    if (!tree->readBinary(path)) {
-      throw ParseError("'" + path + "' is not a readable binary OctoMap (.bt) file" +
-                       capture.text());
-    }
-    return tree;
+  if (ext != ".bt" && ext != ".ot") {
+    throw ParseError("'" + path + "': expected an OctoMap file ending in .bt or .ot");
   }
-  if (ext == ".ot") {
-    CerrCapture capture;
-    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
-    auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
-    if (tree == nullptr) {
-      throw ParseError("'" + path + "' is not a readable OcTree (.ot) file" + capture.text());
-    }
-    any.release();
-    return std::unique_ptr<octomap::OcTree>(tree);
+  CerrCapture capture;
+  try {
+    return map::OccupancyMap::load(path);
+  } catch (const ParseError& e) {
+    throw ParseError(e.what() + capture.text());
   }
-  throw ParseError("'" + path + "': expected an OctoMap file ending in .bt or .ot");
 }
 
 /// The occupied leaves of an octree, pruned ones expanded to the finest resolution.
@@ -366,8 +358,8 @@ World::World(const WorldSpec& spec) : spec_(spec) {
       }
     } else if (const auto* oct = std::get_if<OctomapSolid>(&spec_.solids[i])) {
       try {
-        const auto tree = read_octree(oct->file);
-        voxel_sets_.push_back(on_lattice(voxelise(*tree, oct->file), spec_.resolution_m));
+        const map::OccupancyMap octree = read_octree(oct->file);
+        voxel_sets_.push_back(on_lattice(voxelise(octree.tree(), oct->file), spec_.resolution_m));
       } catch (const Error& e) {
         rethrow_with(at + key + ".file: ", e);
       }

@@ -60,6 +60,17 @@ TEST(StereoMatchers, TinyImagesGiveAnImageOfTheirSizeOrAClearError) {
       EXPECT_EQ(d.size(), size) << to_string(k);
       EXPECT_EQ(d.type(), CV_32FC1);
     }
+    // StereoSGBM's other modes too (the 3-way one once handed OpenCV's allocator a negative
+    // size for a pair narrower than the disparity range: fuzz/fuzz_stereo).
+    for (int mode :
+         {cv::StereoSGBM::MODE_SGBM_3WAY, cv::StereoSGBM::MODE_HH, cv::StereoSGBM::MODE_HH4}) {
+      StereoMatcherParams p;
+      p.kind = MatcherKind::kSgbm;
+      p.sgbm.mode = mode;
+      const cv::Mat d = make_stereo_matcher(p)->compute(img, img);
+      EXPECT_EQ(d.size(), size) << "mode " << mode;
+      EXPECT_EQ(d.type(), CV_32FC1);
+    }
   }
 }
 
