@@ -93,6 +93,9 @@ class OctreeLayout {
   std::uint64_t nodes_ = 0;
 };
 
+constexpr double kMinFileResolution_m = 1e-4;
+constexpr double kMaxFileResolution_m = 1e3;
+
 /// Checks an OctoMap file's first line, header and node layout before OctoMap reads it.
 /// Throws ParseError "<file>: <what is wrong> (expected ...)".
 void check_octree_layout(const std::string& path, const std::string& bytes, bool binary) {
@@ -113,10 +116,13 @@ void check_octree_layout(const std::string& path, const std::string& bytes, bool
   if (!OctreeHeader::readHeader(s, id, size, res)) {
     fail("the header must give id, size and res, then 'data'");
   }
-  if (!(std::isfinite(res) && res > 0.0)) {
+  // OctoMap only asks for a positive res; a cell of 1e-300 m or 1e300 m gives coordinates
+  // whose conversions to keys and lattice indices overflow an int.
+  if (!(res >= kMinFileResolution_m && res <= kMaxFileResolution_m)) {
     std::ostringstream r;
-    r << res;
-    fail("res must be a positive number of metres, got " + r.str());
+    r << "res must be in [" << kMinFileResolution_m << ", " << kMaxFileResolution_m << "] m, got "
+      << res;
+    fail(r.str());
   }
   if (!binary && id != "OcTree") fail("tree type '" + id + "' is not an occupancy OcTree");
   const std::streamoff data = s.tellg();
@@ -277,11 +283,27 @@ void OccupancyMap::save(const std::string& path) const {
 IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d>& points_world,
                                                const Eigen::Vector3d& origin, double max_range_m) {
   if (!finite(origin)) throw InvalidArgument("integrate: sensor origin has a NaN");
+  // OctoMap turns coordinates into keys with an int cast that overflows (undefined
+  // behaviour) far outside the tree's extent, +-32768 cells from 0, and computes beams in
+  // float (found by fuzz/fuzz_scan_graph: a pose at 1e17 m). So the sensor must lie inside
+  // the extent, and a point outside it, which OctoMap cannot store, is handled before it gets
+  // there: without a range it ends no ray (skipped, as OctoMap skips it); with one it is
+  // moved along its beam to the range plus a cell, so that OctoMap clears the beam up to the
+  // range and marks nothing, as for any return beyond the range.
+  const double extent_m = tree_->getResolution() * 32768.0;
+  auto in_tree = [&](const Eigen::Vector3d& v) { return (v.array().abs() < extent_m).all(); };
+  if (!in_tree(origin)) {
+    std::ostringstream s;
+    s << "integrate: sensor origin (" << origin.x() << " " << origin.y() << " " << origin.z()
+      << ") lies outside the map's extent "
+      << "(|x|, |y|, |z| < " << extent_m << " m at " << tree_->getResolution() << " m cells)";
+    throw InvalidArgument(s.str());
+  }
   IntegrationStats stats;
   // The rays to trace: one per valid point, or with discretize one per end voxel, to its
   // centre, exactly as OctoMap's computeDiscreteUpdate builds them (so that the result
-  // matches graph2tree -discretize). A point outside the tree's key range has no voxel to
-  // merge into and is traced as it is (computeUpdate then skips it, as it would anyway).
+  // matches graph2tree -discretize). A point moved to the range has no voxel to merge into
+  // and is traced as it is (computeUpdate clears its beam up to the range).
   octomap::Pointcloud cloud;
   cloud.reserve(points_world.size());
   octomap::KeySet end_voxels;
@@ -300,6 +322,16 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
     ++stats.rays;
     if (!finite(p) || too_short(to_octo(p))) {
       ++stats.skipped;
+      continue;
+    }
+    if (!in_tree(p)) {
+      const Eigen::Vector3d beyond =
+          origin + (p - origin).stableNormalized() * (max_range_m + tree_->getResolution());
+      if (max_range_m <= 0.0 || !in_tree(beyond)) {
+        ++stats.skipped;
+      } else {
+        cloud.push_back(to_octo(beyond));
+      }
       continue;
     }
     const octomap::point3d q = to_octo(p);

@@ -74,7 +74,12 @@ ScanGraphStats integrate_scan_graph(OccupancyMap& map, const std::string& path,
       points.emplace_back(w.x(), w.y(), w.z());
     }
     const octomap::point3d o = pose.trans();
-    const IntegrationStats s = map.integrate_cloud(points, {o.x(), o.y(), o.z()}, max_range_m);
+    IntegrationStats s;
+    try {
+      s = map.integrate_cloud(points, {o.x(), o.y(), o.z()}, max_range_m);
+    } catch (const InvalidArgument& e) {  // a pose outside the map: name the file and the scan
+      throw ParseError(path + ": scan " + std::to_string(stats.scans) + ": " + e.what());
+    }
     ++stats.scans;
     stats.points += points.size();
     stats.integration += s;

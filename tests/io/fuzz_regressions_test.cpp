@@ -116,6 +116,11 @@ const Regression kFoundBugs[] = {
      "a beam of about 1e-20 m across a cell face gave OctoMap's ray traversal an infinite "
      "direction: it stepped on until its 100000-key buffer ran out (an assert; a write past "
      "the end without one)"},
+    {"fuzz_scan_graph", "pose_far_outside_the_map.graph", false,
+     "scans.graph: scan 1: integrate: sensor origin (5.76461e+17 0 0.5) lies outside the map's "
+     "extent",
+     "a scan's pose at about 1e17 m reached OctoMap's coordinate-to-key int cast, which "
+     "overflowed (undefined behaviour)"},
     {"fuzz_stereo", "sgbm_3way_narrow.bin", true, "",
      "an 11-pixel-wide pair at 16 disparities in StereoSGBM's 3-way mode reached OpenCV's "
      "allocator with a negative size (now all NaN, as MODE_SGBM answers)"},

@@ -263,5 +263,77 @@ TEST(OccupancyMap, TruncatedBinaryFileIsAParseError) {
   std::filesystem::remove(path);
 }
 
+// The cases fuzz/fuzz_scan_graph found OctoMap mishandling (tests/data/fuzz_regressions).
+TEST(OccupancyMap, ABeamShorterThanAMicrometreIsSkipped) {
+  OccupancyMap map;  // 0.2 m cells: the origin sits on a cell face, the point just across it
+  const IntegrationStats stats = map.integrate_cloud({{-1e-20, 0.1, 0.1}}, {0.0, 0.1, 0.1}, -1);
+  EXPECT_EQ(stats.rays, 1u);
+  EXPECT_EQ(stats.skipped, 1u);
+  EXPECT_EQ(map.num_leaves(), 0u);
+}
+
+TEST(OccupancyMap, PointsOutsideTheTreeClearUpToTheRangeOrAreSkipped) {
+  OccupancyMap map;  // 0.2 m cells: the tree reaches +-6553.6 m
+  const IntegrationStats ranged = map.integrate_cloud({{1e17, 0.1, 0.1}}, {0.1, 0.1, 0.1}, 2.0);
+  EXPECT_EQ(ranged.skipped, 0u);
+  EXPECT_EQ(ranged.occupied_updates, 0u);
+  EXPECT_EQ(map.state_at({1.9, 0.1, 0.1}), CellState::kFree);
+  EXPECT_EQ(map.state_at({2.5, 0.1, 0.1}), CellState::kUnknown);
+  const IntegrationStats unranged = map.integrate_cloud({{1e17, 0.1, 0.1}}, {0.1, 0.1, 0.1}, -1);
+  EXPECT_EQ(unranged.skipped, 1u);
+  try {
+    map.integrate_cloud({{0.1, 0.1, 0.1}}, {1e17, 0.0, 0.5}, 2.0);
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor origin (1e+17 0 0.5) lies outside the map's "
+                                         "extent (|x|, |y|, |z| < 6553.6 m at 0.2 m cells)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(OccupancyMap, OctreeFilesWhoseNodesRunPastTheDataOrSixteenLevelsAreParseErrors) {
+  const auto dir = std::filesystem::temp_directory_path() / "harmex_octree_layout";
+  std::filesystem::create_directories(dir);
+  auto error_of = [&](const std::string& name, const std::string& bytes) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    try {
+      OccupancyMap::load(path);
+    } catch (const ParseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string bt = "# Octomap OcTree binary file\nid OcTree\nsize 3\nres 0.1\ndata\n";
+  const std::string ot = "# Octomap OcTree file\nid OcTree\nsize 2\nres 0.1\ndata\n";
+  // A .bt root whose first child is an inner node (code 11) and whose data then ends.
+  EXPECT_NE(error_of("short.bt", bt + std::string("\x03\x00", 2)).find("in the middle of a node"),
+            std::string::npos);
+  // Inner nodes all the way down: the 16th level may hold leaves only.
+  std::string deep = "# Octomap OcTree binary file\nid OcTree\nsize 18\nres 0.1\ndata\n";
+  for (int i = 0; i < 17; ++i) deep += std::string("\x03\x00", 2);
+  EXPECT_NE(error_of("deep.bt", deep).find("deeper than OctoMap's 16 levels"), std::string::npos);
+  // An .ot root with one child whose child mask says it has children the data lacks.
+  const std::string value(4, '\0');
+  const std::string ot9 = "# Octomap OcTree file\nid OcTree\nsize 9\nres 0.1\ndata\n";
+  EXPECT_NE(error_of("short.ot", ot9 + value + "\x01" + value + "\xff").find("middle of a node"),
+            std::string::npos);
+  // A header's size that disagrees with the nodes, and a resolution that is not positive.
+  EXPECT_NE(error_of("size.ot", ot + value + std::string(1, '\0'))
+                .find("size 2 does not match the 1 nodes"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("res.bt", "# Octomap OcTree binary file\nid OcTree\nsize 0\nres 1e-300\ndata\n")
+          .find("res must be in [0.0001, 1000] m, got 1e-300"),
+      std::string::npos);
+  // The smallest valid files read: a root with one occupied leaf, in both formats.
+  EXPECT_EQ(error_of("ok.bt", bt.substr(0, bt.find("size")) + "size 2\nres 0.1\ndata\n" +
+                                  std::string("\x02\x00", 2)),
+            "no error");
+  EXPECT_EQ(error_of("ok.ot", ot + value + "\x01" + value + std::string(1, '\0')), "no error");
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace harmex::map
