@@ -1,6 +1,7 @@
 #include "harmex/sense/stereo_rectifier.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -92,6 +93,8 @@ namespace {
 /// range must not reach the cast).
 constexpr int kMaxImageSide = 1 << 15;
 
+constexpr std::uintmax_t kMaxCalibrationBytes = 1 << 16;
+
 int image_side(double v, const std::string& file, const char* what) {
   if (!(v >= 1.0 && v <= kMaxImageSide && v == std::floor(v))) {
     std::ostringstream message;
@@ -145,6 +148,16 @@ CameraCalibration read_euroc_camera(const std::string& path) {
 CameraCalibration load_euroc_camera(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": no such file");
+  // OpenCV's YAML parser recurses once per level of nesting, with no limit: 60000 nested
+  // lists ('[[[...') overflow the stack. A sensor.yaml is under 1 kB; capping the size caps
+  // the depth (each level takes two bytes) well below what the stack holds.
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes > kMaxCalibrationBytes) {
+    throw ParseError(path + ": " +
+                     (ec ? std::string("cannot read its size") : std::to_string(bytes) + " bytes") +
+                     ", more than a camera's sensor.yaml (at most " +
+                     std::to_string(kMaxCalibrationBytes) + " bytes)");
+  }
   // OpenCV's YAML parser throws cv::Exception for most malformed files, but also
   // std::length_error and others from inside it (found by fuzz/fuzz_euroc_calib): any of them
   // is a file it could not read.

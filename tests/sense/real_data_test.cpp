@@ -218,6 +218,29 @@ TEST(Euroc, BadCalibrationFilesGiveClearErrors) {
     out << "%YAML:1.0\ncamera_model: omni\n";
   }
   EXPECT_THROW(load_euroc_camera(tmp.string()), ParseError);
+  // What fuzzing found: OpenCV's parser throwing std::length_error (not cv::Exception) for
+  // a broken key, recursing into 60000 nested lists until the stack overflowed, and a
+  // resolution outside int (tests/data/fuzz_regressions/fuzz_euroc_calib has the first).
+  auto error_of = [&](const std::string& text) {
+    std::ofstream(tmp) << text;
+    try {
+      load_euroc_camera(tmp.string());
+    } catch (const ParseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("%YAML:1.0\nT_BS:\n  cols: 4\n  :owrs 4\n").find("not a readable YAML file"),
+            std::string::npos);
+  const std::string deep =
+      "%YAML:1.0\nresolution: " + std::string(60000, '[') + std::string(60000, ']') + "\n";
+  EXPECT_NE(error_of(deep).find("bytes, more than a camera's sensor.yaml (at most 65536 bytes)"),
+            std::string::npos);
+  EXPECT_NE(error_of("%YAML:1.0\ncamera_model: pinhole\ndistortion_model: radial-tangential\n"
+                     "resolution: [1e300, 480]\n")
+                .find("field 'resolution' must be [width, height] in whole pixels in [1, 32768], "
+                      "got width 1e+300"),
+            std::string::npos);
   fs::remove(tmp);
 }
 
