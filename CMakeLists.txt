@@ -60,7 +60,7 @@ if(HARMEX_FUZZ)
     message(FATAL_ERROR "HARMEX_FUZZ=ON needs clang (libFuzzer), but the C++ compiler is "
                         "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}): configure a separate "
                         "build with -DCMAKE_CXX_COMPILER=clang++-16 (Debian: clang-16 "
-                        "libclang-rt-16-dev)")
+                        "libclang-rt-16-dev libomp-16-dev), as scripts/run-fuzz does")
   endif()
   if(HARMEX_SANITIZE)
     message(FATAL_ERROR "HARMEX_FUZZ=ON already builds with ASan and UBSan: leave HARMEX_SANITIZE off")
