@@ -16,8 +16,13 @@ namespace {
 
 bool finite(const Eigen::AlignedBox3d& b) { return b.min().allFinite() && b.max().allFinite(); }
 
-/// Empty, inverted or NaN boxes fail; the message names the key.
-void check_box(const Eigen::AlignedBox3d& b, const std::string& key) {
+/// How far from 0 a coordinate may lie, in cells: the lattice indices of world files are
+/// ints (detail::lattice_index, overlap_range), and 2^30 leaves room for their +-1.
+constexpr double kMaxLatticeCells = 1 << 30;
+
+/// Empty, inverted or NaN boxes fail, and boxes too far out for the lattice's int indices
+/// (fuzz/fuzz_world_yaml: a ceiling at 2e88 m overflowed the cast); the message names the key.
+void check_box(const Eigen::AlignedBox3d& b, double resolution_m, const std::string& key) {
   if (!finite(b)) {
     throw InvalidArgument(key + ": expected finite min and max, got min " + fmt(b.min()) + " max " +
                           fmt(b.max()));
@@ -25,6 +30,12 @@ void check_box(const Eigen::AlignedBox3d& b, const std::string& key) {
   if (!(b.min().array() < b.max().array()).all()) {
     throw InvalidArgument(key + ": expected min < max in x, y and z (an empty or inverted box)," +
                           " got min " + fmt(b.min()) + " max " + fmt(b.max()));
+  }
+  const double reach_m = kMaxLatticeCells * resolution_m;
+  if (!((b.min().array().abs() <= reach_m).all() && (b.max().array().abs() <= reach_m).all())) {
+    throw InvalidArgument(key + ": expected coordinates within 2^30 cells of 0 (" + fmt(reach_m) +
+                          " m at resolution_m " + fmt(resolution_m) + "), got min " + fmt(b.min()) +
+                          " max " + fmt(b.max()));
   }
 }
 
@@ -63,11 +74,11 @@ void WorldSpec::validate() const {
   if (!(std::isfinite(resolution_m) && resolution_m > 0.0)) {
     throw InvalidArgument("resolution_m: expected a positive number, got " + fmt(resolution_m));
   }
-  check_box(bounds, "bounds");
+  check_box(bounds, resolution_m, "bounds");
   for (std::size_t i = 0; i < solids.size(); ++i) {
     const std::string key = "solids[" + std::to_string(i) + "]." + solid_kind(solids[i]);
     if (const auto* box = std::get_if<BoxSolid>(&solids[i])) {
-      check_box(box->box, key);
+      check_box(box->box, resolution_m, key);
     } else if (const auto* oct = std::get_if<OctomapSolid>(&solids[i])) {
       if (oct->file.empty()) throw InvalidArgument(key + ".file: expected a file name");
     } else if (const auto* mesh = std::get_if<MeshSolid>(&solids[i])) {

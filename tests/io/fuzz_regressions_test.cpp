@@ -98,6 +98,10 @@ struct Regression {
 };
 
 const Regression kFoundBugs[] = {
+    {"fuzz_world_yaml", "box_far_out.yaml", false,
+     "fuzz.yaml: solids[2].box: expected coordinates within 2^30 cells of 0 (",
+     "a box corner at 2e88 m reached the lattice's double-to-int cast in WorldSpec::validate "
+     "(undefined behaviour)"},
     {"fuzz_euroc_calib", "opencv_length_error.yaml", false,
      "sensor.yaml: not a readable YAML file (OpenCV's parser failed: ",
      "a broken key line (':owrs 4') made OpenCV's YAML parser throw std::length_error, which "
