@@ -42,6 +42,18 @@ def test_explore_gives_the_clis_run(cli, tiny_room, tmp_path, planner, seed):
     assert run.metrics["explored_surface_fraction"] > 0.99
 
 
+def test_paper_room_with_the_default_planner_gives_the_clis_metrics(cli, tmp_path):
+    """The issue's check on the paper's room: no planner named on either side, so the
+    defaults of harmex.explore and harmex explore must agree too."""
+    run = harmex.explore("paper_room", seed=0)
+    out = tmp_path / "cli-paper-room"
+    cli("explore", "--world", "paper_room", "--seed", 0, "--out", out, "--quiet")
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert run.termination == "complete"
+    assert metrics["planner"] == run.metrics["planner"] == "frontier-tour"
+    assert without_times(run.metrics) == without_times(metrics)
+
+
 def test_the_run_folder_is_the_clis(tiny_room, tmp_path):
     run = harmex.explore(harmex.World(pathlib.Path(tiny_room)), planner="nearest-frontier",
                          out=tmp_path / "run")
