@@ -354,7 +354,7 @@ def plot_paths(bench, runs, world, planners):
         scan_text = hp.plural(None if math.isnan(scans) else scans, "scan")
         title += f"\n{hp.fmt_num(L, ' m')},  {scan_text}"
         if math.isfinite(cov):
-            title += f",  {hp.fmt_percent(hp.as_percent([cov])[0])} surface"
+            title += f"\n{hp.fmt_percent(hp.as_percent([cov])[0])} surface"
         title += f",  {term}"
         ax.set_title(title, color=hp.planner_colour(r["planner"], planners), fontsize=10.5)
     if lc is not None:
