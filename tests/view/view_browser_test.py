@@ -12,7 +12,7 @@ On real small runs of tests/data/tiny_room.yaml (harmonic and nearest-frontier, 
     alone only the warm ones;
   - the same run folder gives a byte-identical page.
 Then measures (prints, does not check) the page size and load time of `make explore`'s run
-(paper_room, harmonic).
+(paper_room, the default planner).
 
 Usage: view_browser_test.py HARMEX SOURCE_DIR [--keep DIR]
        view_browser_test.py --screenshot PAGE[#FRAGMENT] OUT.png [--size WxH]
@@ -349,9 +349,9 @@ def main(harmex, source_dir, keep):
         seconds, errors = browser.open(url_of(page))
         c.expect(not errors, "paper_room's page loads with no console error %s" % errors)
         pm = json.load(open(os.path.join(paper, "metrics.json")))
-        print("measure  paper_room harmonic (%d scans, %.1f m): view.html %.2f MB "
+        print("measure  paper_room %s (%d scans, %.1f m): view.html %.2f MB "
               "(scans.bin %.1f kB), drawn %.2f s after navigation (SwiftShader, no GPU)"
-              % (pm["scans"], pm["path_length_m"], os.path.getsize(page) / 1e6,
+              % (pm["planner"], pm["scans"], pm["path_length_m"], os.path.getsize(page) / 1e6,
                  os.path.getsize(os.path.join(paper, "scans.bin")) / 1e3, seconds))
     finally:
         browser.close()
