@@ -5,7 +5,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 HARMEX := $(BUILD_DIR)/bin/harmex
 
-.PHONY: all deps configure build explore test test-asan bench bench-full format clean
+.PHONY: all deps configure build explore test test-asan bench bench-full soak format clean
 
 all: build
 
@@ -41,6 +41,12 @@ bench: build
 # lines for GNU parallel or Slurm instead, see scripts/run-bench-full).
 bench-full: build
 	scripts/run-bench-full $(BUILD_DIR)
+
+# Every generated world kind x every planner x 2D/3D x 3 seeds, each run checked against
+# the true world (scripts/soak.py): build/soak/soak.md.
+soak: build
+	/usr/bin/python3 scripts/soak.py --harmex $(HARMEX) --checker $(BUILD_DIR)/bin/harmex_soak_check \
+	  --out $(BUILD_DIR)/soak --jobs $(JOBS)
 
 format:
 	@find include src apps tests bench python -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i

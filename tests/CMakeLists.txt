@@ -99,3 +99,17 @@ if(TARGET harmex_python)
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(python_example PROPERTIES ENVIRONMENT "${_python_env}" TIMEOUT 300)
 endif()
+
+# The soak (issue #19, scripts/soak.py; `make soak` runs the whole matrix): generated worlds
+# of every kind explored by every planner, 2D and 3D, each run checked against the true
+# world by harmex_soak_check (tests/soak/checker). The slice here: maze and hall, every
+# planner, 2D and 3D, one seed, one 1-vs-2-thread pair.
+add_executable(harmex_soak_check ${CMAKE_CURRENT_SOURCE_DIR}/soak/checker/soak_check.cpp)
+target_link_libraries(harmex_soak_check PRIVATE harmex::harmex harmex_options)
+set_target_properties(harmex_soak_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                   ${PROJECT_BINARY_DIR}/bin)
+add_test(NAME soak_slice
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/soak.py --slice --jobs 2
+                 --harmex $<TARGET_FILE:harmex_cli> --checker $<TARGET_FILE:harmex_soak_check>
+                 --out ${PROJECT_BINARY_DIR}/soak-slice)
+set_tests_properties(soak_slice PROPERTIES TIMEOUT 300 LABELS soak)

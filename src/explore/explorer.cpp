@@ -241,6 +241,10 @@ map::DenseGrid Run::boundaries() {
   const std::vector<map::CellIndex> frontier = map::frontier_cells(grid);
   r_.frontier_cells_left = frontier.size();
   r_.unreachable_frontier_cells = give_up_.given_up_cells();
+  const std::vector<map::CellIndex>& walled = give_up_.walled_off();
+  for (std::size_t i = r_.given_up_cells.size(); i < walled.size(); ++i) {
+    r_.given_up_cells.push_back(grid.center(walled[i]));
+  }
   grid_time_s_ = seconds_since(t0);
   r_.time_s.grid += grid_time_s_;
   // The scan's pose is the path's last (the start, or where the last move ended).

@@ -186,6 +186,16 @@ void write_run_folder(const std::string& dir_name, const RunInfo& info,
     file.commit();
   }
   {
+    // The unknown cells the loop gave up (walled off behind frontier cells it could not
+    // clear): the soak checks each against the true world.
+    const fs::path p = dir / "given_up_cells.csv";
+    AtomicFile file(p);
+    std::ofstream& out = precise(file.stream());
+    out << "x,y,z\n";
+    for (const auto& c : r.given_up_cells) out << c.x() << ',' << c.y() << ',' << c.z() << '\n';
+    file.commit();
+  }
+  {
     AtomicFile file(dir / "map.bt");
     file.stream().close();  // OctoMap writes the file by its name
     r.map.save(file.temp_path().string());

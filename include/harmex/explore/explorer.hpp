@@ -107,6 +107,9 @@ struct ExplorationResult {
   double explored_volume_fraction = 0.0;
   std::size_t frontier_cells_left = 0;
   std::size_t unreachable_frontier_cells = 0;
+  /// Centres of the unknown cells walled off behind the given-up frontier cells (GiveUpPolicy),
+  /// in the order they were given up: what the run chose not to see.
+  std::vector<Eigen::Vector3d> given_up_cells;
   int fallbacks = 0;
   /// Pose estimation (0 with true poses): RMSE of estimated against true scan positions, both
   /// in the world frame (the estimate starts at the true start pose), the final position

@@ -1,4 +1,5 @@
-// The files of one exploration run: metrics.json, path.csv, trace.csv, map.bt, cloud.ply,
+// The files of one exploration run: metrics.json, path.csv, trace.csv, given_up_cells.csv
+// (the unknown cells given up behind frontier cells not cleared), map.bt, cloud.ply,
 // scans.bin (what each scan changed, for `harmex view`; io/scans_file.hpp) and, if kept,
 // the field snapshots under snapshots/ that scripts/plot_run.py draws.
 #pragma once
