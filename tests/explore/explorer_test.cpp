@@ -180,6 +180,13 @@ TEST(Explorer, FrontierNoPoseCanClearEndsUnreachable) {
   EXPECT_EQ(r.termination, Termination::kUnreachableFrontiers) << r.message;
   EXPECT_GT(r.unreachable_frontier_cells, 0u);
   EXPECT_LT(r.scans, rig.params.max_scans);
+  // What was given up is the unknown by the blind wall (the frontier cells stand in front of
+  // it, at x < 4.0), and it stays unknown.
+  ASSERT_FALSE(r.given_up_cells.empty());
+  for (const auto& c : r.given_up_cells) {
+    EXPECT_GT(c.x(), 3.8) << c.transpose();
+    EXPECT_EQ(r.map.state_at(c), map::CellState::kUnknown) << c.transpose();
+  }
 }
 
 TEST(Explorer, EnclosedStartIsCompleteAfterOneScan) {

@@ -82,8 +82,9 @@ Options parse(int argc, char** argv) {
     } else if (a == "--ray-stride") {
       o.ray_stride_px = std::stoi(value());
     } else if (!a.empty() && a[0] == '-') {
-      throw harmex::InvalidArgument(a + ": unknown option (--world W [--2d] [--view-spacing M] "
-                                        "[--ray-stride K] RUN_DIR...)");
+      throw harmex::InvalidArgument(a +
+                                    ": unknown option (--world W [--2d] [--view-spacing M] "
+                                    "[--ray-stride K] RUN_DIR...)");
     } else {
       o.runs.push_back(a);
     }
@@ -162,10 +163,9 @@ int run(const Options& o) {
       }
       if (seen) ++observable_given_up;
     }
-    const double fraction =
-        observable == 0 ? 1.0
-                        : static_cast<double>(observable - observable_unseen) /
-                              static_cast<double>(observable);
+    const double fraction = observable == 0 ? 1.0
+                                            : static_cast<double>(observable - observable_unseen) /
+                                                  static_cast<double>(observable);
     std::printf(
         "{\"run\": \"%s\", \"path_samples\": %zu, \"path_in_solid\": %zu, "
         "\"surface_cells\": %zu, \"observable_surface\": %zu, \"observable_unseen\": %zu, "
