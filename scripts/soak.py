@@ -133,14 +133,16 @@ def main():
                 runs.append({"kind": kind, "seed": seed, "planner": planner, "mode": mode,
                              "world": world, "name": name})
     jobs = []
+    # "first" pairs the first 3D run (OpenMP splits the 3D solves and casts the most).
+    paired = next((i for i, r in enumerate(runs) if r["mode"] == "3d"), 0)
     for i, r in enumerate(runs):
-        threads = [1, 2] if args.thread_pairs == "all" or i == 0 else [1]
+        threads = [1, 2] if args.thread_pairs == "all" or i == paired else [1]
         for t in threads:
             d = os.path.join(out, "runs", f"{r['name']}-t{t}")
             cmd = [harmex, "explore", "--world", r["world"], "--planner", r["planner"],
                    "--seed", str(r["seed"]), f"--{r['mode']}", "--max-scans",
-                   str(args.max_scans), "--set", "explorer.record_scans=false", "--quiet",
-                   "--out", d]
+                   str(args.max_scans), "--set", "explorer.record_scans=false",
+                   "--snapshot-every", "0", "--quiet", "--out", d]
             r[f"dir_t{t}"] = d
             r[f"cmd_t{t}"] = f"OMP_NUM_THREADS={t} " + shlex.join(cmd)
             jobs.append((r, t, cmd))

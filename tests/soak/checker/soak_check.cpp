@@ -61,7 +61,7 @@ struct Options {
   std::string world;
   bool mode_2d = false;
   double view_spacing_m = 0.4;
-  int ray_stride_px = 2;
+  int ray_stride_px = 4;  // 2 degrees between rays: under a cell at the 5 m range
   std::vector<std::string> runs;
 };
 
