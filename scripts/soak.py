@@ -96,6 +96,8 @@ def main():
     ap.add_argument("--min-coverage", type=float, default=0.99)
     ap.add_argument("--thread-pairs", choices=["all", "first"], default="all",
                     help="rerun every run with 2 threads, or only the first")
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep the run folders OUT/runs already holds (check them again)")
     ap.add_argument("--slice", action="store_true",
                     help="make test's slice: maze and hall, every planner, 2D and 3D, seed 1, "
                          "small footprint, one 1-vs-2-thread pair")
@@ -152,6 +154,8 @@ def main():
 
     def explore(job):
         r, t, cmd = job
+        if args.reuse and os.path.exists(os.path.join(r[f"dir_t{t}"], "metrics.json")):
+            return job, (0, 0.0, "reused")
         env = dict(os.environ, OMP_NUM_THREADS=str(t))
         return job, run_logged(cmd, env=env, timeout=args.run_timeout)
 
@@ -208,6 +212,7 @@ def main():
         else:
             problems.append(f"ended {term}: {m.get('termination_message', '')}")
         r["in_solid"] = c["path_in_solid"] if c else 0
+        r["on_surface"] = c["path_on_surface"] if c else 0
         if r["in_solid"]:
             problems.append(f"{r['in_solid']} path samples inside a true solid")
         r["mismatch"] = None
@@ -232,7 +237,8 @@ def write_outputs(out, runs, worlds, args):
         w = csv.writer(f)
         w.writerow(["kind", "planner", "mode", "seed", "termination", "scans", "path_length_m",
                     "observable_fraction", "explored_surface_fraction", "given_up",
-                    "given_up_observable", "path_in_solid", "thread_mismatch", "seconds",
+                    "given_up_observable", "path_in_solid", "path_on_surface", "thread_mismatch",
+                    "seconds",
                     "problems"])
         for r in runs:
             m, c = r["metrics"] or {}, r.get("check") or {}
@@ -240,7 +246,7 @@ def write_outputs(out, runs, worlds, args):
                         m.get("scans", ""), m.get("path_length_m", ""),
                         f"{r['coverage']:.6f}", m.get("explored_surface_fraction", ""),
                         c.get("given_up", ""), c.get("given_up_observable", ""),
-                        r["in_solid"], "" if r["mismatch"] is None else int(r["mismatch"]),
+                        r["in_solid"], r["on_surface"], "" if r["mismatch"] is None else int(r["mismatch"]),
                         f"{r['secs_t1']:.1f}", "; ".join(r["problems"])])
 
     rows = OrderedDict()
@@ -251,12 +257,12 @@ def write_outputs(out, runs, worlds, args):
              "the observable surface held occupied (harmex_soak_check), min over the row's "
              "runs; unreachable valid/invalid: the given-up cells still unknown are all "
              "unobservable / some are observable; in solid: path samples inside a true "
-             "solid; threads: metrics.json differs with 1 and 2 OpenMP threads "
+             "solid (on surface: samples on a solid's face or edge, not failures); threads: metrics.json differs with 1 and 2 OpenMP threads "
              "(pairs compared).", "",
              "| kind | planner | mode | runs | complete | unreachable (valid/invalid) | "
-             "max_scans | other | in solid | min coverage | threads (differ/pairs) | "
+             "max_scans | other | in solid | on surface | min coverage | threads (differ/pairs) | "
              "mean scans |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for (kind, planner, mode), rs in rows.items():
         n = len(rs)
         complete = sum(r["termination"] == "complete" for r in rs)
@@ -265,13 +271,14 @@ def write_outputs(out, runs, worlds, args):
         max_scans = sum(r["termination"] == "max_scans" for r in rs)
         other = n - complete - valid - invalid - max_scans
         in_solid = sum(r["in_solid"] for r in rs)
+        on_surface = sum(r["on_surface"] for r in rs)
         cov = min(r["coverage"] for r in rs)
         pairs = [r for r in rs if r["mismatch"] is not None]
         differ = sum(r["mismatch"] for r in pairs)
         scans = [r["metrics"]["scans"] for r in rs if r["metrics"]]
         mean_scans = sum(scans) / len(scans) if scans else float("nan")
         lines.append(f"| {kind} | {planner} | {mode} | {n} | {complete} | {valid}/{invalid} | "
-                     f"{max_scans} | {other} | {in_solid} | {cov:.4f} | {differ}/{len(pairs)} | "
+                     f"{max_scans} | {other} | {in_solid} | {on_surface} | {cov:.4f} | {differ}/{len(pairs)} | "
                      f"{mean_scans:.0f} |")
     table = "\n".join(lines) + "\n"
     with open(os.path.join(out, "soak.md"), "w") as f:

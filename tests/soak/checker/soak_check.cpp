@@ -1,7 +1,8 @@
 // The soak's checker (issue #19, scripts/soak.py): what one world's runs did, measured against
 // the true world rather than the map. For a world (its mode as the runs explored it) and the
 // run folders explored on it, one JSON line per run on stdout:
-// - path_in_solid: path.csv samples inside a true solid (sim::World::is_inside_solid);
+// - path_in_solid: path.csv samples inside a true solid (sim::World::is_inside_solid, and
+//   not on its surface: path_on_surface counts the samples that touch a face or edge);
 // - the observable surface: the ground truth's surface cells some candidate view of the
 //   offline oracle sees (oracle/visibility.hpp: the camera's rays cast from the reachable
 //   free cells, every yaw and pitch of the fan), and the fraction of them map.bt holds
@@ -55,6 +56,20 @@ std::vector<Eigen::Vector3d> read_points(const std::string& path) {
     points.push_back(p);
   }
   return points;
+}
+
+// Inside a solid and not on its surface: is_inside_solid counts the closed solid, and a
+// streamline that crosses a cell face at a solid's edge touches it there. A point of a face
+// or edge has a corner of the cube of +-kTouch_m around it outside every solid.
+bool strictly_inside(const harmex::sim::World& world, const Eigen::Vector3d& p) {
+  constexpr double kTouch_m = 1e-6;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d d((corner & 1) ? kTouch_m : -kTouch_m,
+                            (corner & 2) ? kTouch_m : -kTouch_m,
+                            (corner & 4) ? kTouch_m : -kTouch_m);
+    if (!world.is_inside_solid(p + d)) return false;
+  }
+  return true;
 }
 
 struct Options {
@@ -132,10 +147,20 @@ int run(const Options& o) {
   };
 
   for (const auto& dir : o.runs) {
-    std::size_t samples = 0, in_solid = 0;
+    std::size_t samples = 0, in_solid = 0, on_surface = 0;
+    std::string first_in_solid = "null";  // [row, x, y, z] of the first such sample
     for (const auto& p : read_points(dir + "/path.csv")) {
       ++samples;
-      if (world.is_inside_solid(p)) ++in_solid;
+      if (!world.is_inside_solid(p)) continue;
+      if (!strictly_inside(world, p)) {
+        ++on_surface;
+        continue;
+      }
+      if (in_solid++ == 0) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "[%zu, %.6f, %.6f, %.6f]", samples, p.x(), p.y(), p.z());
+        first_in_solid = buf;
+      }
     }
     const harmex::map::OccupancyMap map = harmex::map::OccupancyMap::load(dir + "/map.bt");
     std::size_t observable_unseen = 0;
@@ -167,13 +192,15 @@ int run(const Options& o) {
                                             : static_cast<double>(observable - observable_unseen) /
                                                   static_cast<double>(observable);
     std::printf(
-        "{\"run\": \"%s\", \"path_samples\": %zu, \"path_in_solid\": %zu, "
+        "{\"run\": \"%s\", \"path_samples\": %zu, \"path_in_solid\": %zu, \"path_on_surface\": "
+        "%zu, "
         "\"surface_cells\": %zu, \"observable_surface\": %zu, \"observable_unseen\": %zu, "
         "\"observable_fraction\": %.6f, \"given_up\": %zu, \"given_up_unknown\": %zu, "
         "\"given_up_unobservable_solid\": %zu, \"given_up_observable\": %zu, "
-        "\"candidate_views\": %zu}\n",
-        dir.c_str(), samples, in_solid, truth.surface_cells(), observable, observable_unseen,
-        fraction, given_up, still_unknown, interior, observable_given_up, views.size());
+        "\"candidate_views\": %zu, \"first_in_solid\": %s}\n",
+        dir.c_str(), samples, in_solid, on_surface, truth.surface_cells(), observable,
+        observable_unseen, fraction, given_up, still_unknown, interior, observable_given_up,
+        views.size(), first_in_solid.c_str());
   }
   return 0;
 }
