@@ -116,7 +116,7 @@ harmex_module(map DEPS harmex_core harmex_octomap)
 harmex_module(field DEPS harmex_map OpenMP::OpenMP_CXX)
 harmex_module(plan DEPS harmex_field)
 harmex_module(sim DEPS harmex_map embree)
-harmex_module(sense DEPS harmex_core opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
+harmex_module(sense DEPS harmex_core yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
                          opencv_features2d Ceres::ceres)
 harmex_module(explore DEPS harmex_plan harmex_map)
 harmex_module(sources DEPS harmex_explore harmex_sim harmex_sense)

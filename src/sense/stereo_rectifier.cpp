@@ -3,11 +3,14 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "harmex/core/error.hpp"
 
@@ -15,17 +18,18 @@ namespace harmex::sense {
 
 namespace {
 
-std::vector<double> read_numbers(const cv::FileNode& node, const std::string& file,
+std::vector<double> read_numbers(const YAML::Node& node, const std::string& file,
                                  const std::string& field, std::size_t count) {
-  if (node.empty() || !node.isSeq()) {
+  if (!node || !node.IsSequence()) {
     throw ParseError(file + ": field '" + field + "' is missing or not a list");
   }
   std::vector<double> v;
-  for (const auto& item : node) {
-    if (!item.isReal() && !item.isInt()) {
+  for (const YAML::Node& item : node) {
+    double x = 0.0;
+    if (!item.IsScalar() || !YAML::convert<double>::decode(item, x)) {
       throw ParseError(file + ": field '" + field + "' must hold numbers");
     }
-    v.push_back(static_cast<double>(item));
+    v.push_back(x);
   }
   if (v.size() != count) {
     throw ParseError(file + ": field '" + field + "' must have " + std::to_string(count) +
@@ -34,12 +38,26 @@ std::vector<double> read_numbers(const cv::FileNode& node, const std::string& fi
   return v;
 }
 
-std::string read_string(const cv::FileNode& node, const std::string& file,
-                        const std::string& field) {
-  if (node.empty() || !node.isString()) {
+std::string read_string(const YAML::Node& node, const std::string& file, const std::string& field) {
+  if (!node || !node.IsScalar()) {
     throw ParseError(file + ": field '" + field + "' is missing or not a string");
   }
-  return static_cast<std::string>(node);
+  return node.Scalar();
+}
+
+/// The file's text without OpenCV's "%YAML:1.0" first line (EuRoC's sensor.yaml files are
+/// written by OpenCV's FileStorage; the line is not a YAML directive yaml-cpp accepts).
+std::string calibration_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot be opened");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  if (s.rfind("%YAML:", 0) == 0) {
+    const std::size_t eol = s.find('\n');
+    s.erase(0, eol == std::string::npos ? s.size() : eol + 1);
+  }
+  return s;
 }
 
 cv::Mat camera_matrix(const CameraCalibration& c) {
@@ -106,8 +124,8 @@ int image_side(double v, const std::string& file, const char* what) {
 }
 
 CameraCalibration read_euroc_camera(const std::string& path) {
-  cv::FileStorage fs;
-  if (!fs.open(path, cv::FileStorage::READ)) throw IoError(path + ": cannot be opened");
+  const YAML::Node fs = YAML::Load(calibration_text(path));
+  if (!fs.IsMap()) throw ParseError(path + ": not a YAML map of calibration fields");
   const std::string model = read_string(fs["camera_model"], path, "camera_model");
   if (model != "pinhole") {
     throw ParseError(path + ": camera_model must be 'pinhole', got '" + model + "'");
@@ -127,8 +145,8 @@ CameraCalibration read_euroc_camera(const std::string& path) {
   c.cy = k[3];
   const auto d = read_numbers(fs["distortion_coefficients"], path, "distortion_coefficients", 4);
   for (int i = 0; i < 4; ++i) c.distortion[i] = d[i];
-  const cv::FileNode t = fs["T_BS"];
-  if (t.empty() || !t.isMap()) throw ParseError(path + ": field 'T_BS' is missing");
+  const YAML::Node t = fs["T_BS"];
+  if (!t || !t.IsMap()) throw ParseError(path + ": field 'T_BS' is missing");
   const auto rows = read_numbers(t["data"], path, "T_BS.data", 16);
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r) {
@@ -148,9 +166,7 @@ CameraCalibration read_euroc_camera(const std::string& path) {
 CameraCalibration load_euroc_camera(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": no such file");
-  // OpenCV's YAML parser recurses once per level of nesting, with no limit: 60000 nested
-  // lists ('[[[...') overflow the stack. A sensor.yaml is under 1 kB; capping the size caps
-  // the depth (each level takes two bytes) well below what the stack holds.
+  // A sensor.yaml is under 1 kB; a cap keeps a hostile file's size (and nesting) small.
   const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
   if (ec || bytes > kMaxCalibrationBytes) {
     throw ParseError(path + ": " +
@@ -158,18 +174,17 @@ CameraCalibration load_euroc_camera(const std::string& path) {
                      ", more than a camera's sensor.yaml (at most " +
                      std::to_string(kMaxCalibrationBytes) + " bytes)");
   }
-  // OpenCV's YAML parser throws cv::Exception for most malformed files, but also
-  // std::length_error and others from inside it (found by fuzz/fuzz_euroc_calib): any of them
-  // is a file it could not read.
+  // yaml-cpp, not OpenCV's FileStorage: OpenCV's parser hung on an 851-byte file (found by
+  // fuzz/fuzz_euroc_calib, tests/data/fuzz_regressions) and threw std::length_error on
+  // others. yaml-cpp's errors are YAML::Exception; a bad conversion is one too.
   try {
     return read_euroc_camera(path);
   } catch (const Error&) {
     throw;
-  } catch (const cv::Exception& e) {
-    throw ParseError(path + ": not a readable YAML file (OpenCV: " + e.err + ")");
+  } catch (const YAML::Exception& e) {
+    throw ParseError(path + ": not a readable YAML file (" + e.what() + ")");
   } catch (const std::exception& e) {
-    throw ParseError(path + ": not a readable YAML file (OpenCV's parser failed: " + e.what() +
-                     ")");
+    throw ParseError(path + ": not a readable YAML file (" + e.what() + ")");
   }
 }
 

@@ -102,10 +102,13 @@ const Regression kFoundBugs[] = {
      "fuzz.yaml: solids[2].box: expected coordinates within 2^30 cells of 0 (",
      "a box corner at 2e88 m reached the lattice's double-to-int cast in WorldSpec::validate "
      "(undefined behaviour)"},
-    {"fuzz_euroc_calib", "opencv_length_error.yaml", false,
-     "sensor.yaml: not a readable YAML file (OpenCV's parser failed: ",
+    {"fuzz_euroc_calib", "opencv_length_error.yaml", false, "sensor.yaml: ",
      "a broken key line (':owrs 4') made OpenCV's YAML parser throw std::length_error, which "
      "escaped load_euroc_camera (only cv::Exception was caught)"},
+    {"fuzz_euroc_calib", "opencv_hang.yaml", false, "sensor.yaml: ",
+     "an 851-byte calibration (a T_BS list broken across lines, a truncated key) kept OpenCV's "
+     "FileStorage parser looping for minutes (a libFuzzer timeout): the reader is yaml-cpp's "
+     "now"},
     {"fuzz_mesh", "ply_count_past_the_data.ply", false,
      "mesh.ply: header: element vertex 2000000000: more items than the 6 bytes of data",
      "'element vertex 2000000000' in a short file: the reader reserved 48 GB for the vertices "

@@ -219,8 +219,8 @@ TEST(Euroc, BadCalibrationFilesGiveClearErrors) {
   }
   EXPECT_THROW(load_euroc_camera(tmp.string()), ParseError);
   // What fuzzing found: OpenCV's parser throwing std::length_error (not cv::Exception) for
-  // a broken key, recursing into 60000 nested lists until the stack overflowed, and a
-  // resolution outside int (tests/data/fuzz_regressions/fuzz_euroc_calib has the first).
+  // a broken key, recursing into 60000 nested lists until the stack overflowed, looping on an
+  // 851-byte file, and a resolution outside int (tests/data/fuzz_regressions/fuzz_euroc_calib).
   auto error_of = [&](const std::string& text) {
     std::ofstream(tmp) << text;
     try {
@@ -230,8 +230,13 @@ TEST(Euroc, BadCalibrationFilesGiveClearErrors) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error_of("%YAML:1.0\nT_BS:\n  cols: 4\n  :owrs 4\n").find("not a readable YAML file"),
-            std::string::npos);
+  // The reader is yaml-cpp's now (OpenCV's also hung on one file): the broken key is a file
+  // without the fields, 20000 nested lists within the size cap are yaml-cpp's depth limit.
+  EXPECT_EQ(error_of("%YAML:1.0\nT_BS:\n  cols: 4\n  :owrs 4\n").rfind(tmp.string(), 0), 0u);
+  const std::string nested =
+      "%YAML:1.0\nresolution: " + std::string(20000, '[') + std::string(20000, ']') + "\n";
+  EXPECT_NE(error_of(nested).find("not a readable YAML file"), std::string::npos)
+      << error_of(nested);
   const std::string deep =
       "%YAML:1.0\nresolution: " + std::string(60000, '[') + std::string(60000, ']') + "\n";
   EXPECT_NE(error_of(deep).find("bytes, more than a camera's sensor.yaml (at most 65536 bytes)"),
