@@ -1,7 +1,7 @@
 // Rectification of a raw calibrated stereo pair (pinhole intrinsics, radial-tangential
 // distortion, extrinsics) into the rectified model of stereo_rig.hpp, with OpenCV's
 // cv::stereoRectify and cv::initUndistortRectifyMap; and the loader for the EuRoC MAV
-// data set's per-camera sensor.yaml (read with cv::FileStorage).
+// data set's per-camera sensor.yaml (written by OpenCV's FileStorage, read with yaml-cpp).
 #pragma once
 
 #include <Eigen/Geometry>
