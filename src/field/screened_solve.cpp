@@ -11,6 +11,7 @@
 
 #include "field/multigrid.hpp"
 #include "field/operator.hpp"
+#include "field/thread_scope.hpp"
 #include "field/workspace.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/field/face_weights.hpp"
@@ -26,22 +27,11 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Unknowns below this solve on one thread (SolverParams::parallel_min_unknowns' default and
-// its reason: OpenMP's barriers cost more than short loops on a loaded machine).
-constexpr int kParallelMinUnknowns = 250000;
+// Unknowns below this solve on one thread: SolverParams::parallel_min_unknowns' default, for
+// its reason (OpenMP's barriers cost more than short loops on a loaded machine).
+const int kParallelMinUnknowns = SolverParams().parallel_min_unknowns;
 
-class ThreadScope {
- public:
-  explicit ThreadScope(int threads) : previous_(omp_get_max_threads()) {
-    if (threads > 0) omp_set_num_threads(threads);
-  }
-  ~ThreadScope() { omp_set_num_threads(previous_); }
-  ThreadScope(const ThreadScope&) = delete;
-  ThreadScope& operator=(const ThreadScope&) = delete;
-
- private:
-  int previous_;
-};
+using detail::ThreadScope;
 
 // The worst local relative residual over the rows whose value is at least `floor` (all rows
 // when floor is 0 or below): the stop rule of the header.

@@ -12,6 +12,7 @@
 
 #include "field/operator.hpp"
 #include "field/solvers.hpp"
+#include "field/thread_scope.hpp"
 #include "field/workspace.hpp"
 #include "harmex/core/error.hpp"
 #include "harmex/map/frontier.hpp"
@@ -172,19 +173,7 @@ bool every_unknown_reaches_dirichlet(const detail::DomainOperator& op,
   return reached == static_cast<std::size_t>(a.n);
 }
 
-// Sets OpenMP's thread count for the scope of a solve.
-class ThreadScope {
- public:
-  explicit ThreadScope(int threads) : previous_(omp_get_max_threads()) {
-    if (threads > 0) omp_set_num_threads(threads);
-  }
-  ~ThreadScope() { omp_set_num_threads(previous_); }
-  ThreadScope(const ThreadScope&) = delete;
-  ThreadScope& operator=(const ThreadScope&) = delete;
-
- private:
-  int previous_;
-};
+using detail::ThreadScope;
 
 }  // namespace
 
