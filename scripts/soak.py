@@ -215,6 +215,9 @@ def main():
         r["on_surface"] = c["path_on_surface"] if c else 0
         if r["in_solid"]:
             problems.append(f"{r['in_solid']} path samples inside a true solid")
+        r["free_in_solid"] = c["map_free_in_solid"] if c else 0
+        if r["free_in_solid"]:
+            problems.append(f"{r['free_in_solid']} cells inside a true solid held free")
         r["mismatch"] = None
         if "dir_t2" in r:
             m2 = read_json(os.path.join(r["dir_t2"], "metrics.json"))
@@ -237,7 +240,8 @@ def write_outputs(out, runs, worlds, args):
         w = csv.writer(f)
         w.writerow(["kind", "planner", "mode", "seed", "termination", "scans", "path_length_m",
                     "observable_fraction", "explored_surface_fraction", "given_up",
-                    "given_up_observable", "path_in_solid", "path_on_surface", "thread_mismatch",
+                    "given_up_observable", "path_in_solid", "path_on_surface",
+                    "map_free_in_solid", "thread_mismatch",
                     "seconds",
                     "problems"])
         for r in runs:
@@ -246,7 +250,8 @@ def write_outputs(out, runs, worlds, args):
                         m.get("scans", ""), m.get("path_length_m", ""),
                         f"{r['coverage']:.6f}", m.get("explored_surface_fraction", ""),
                         c.get("given_up", ""), c.get("given_up_observable", ""),
-                        r["in_solid"], r["on_surface"], "" if r["mismatch"] is None else int(r["mismatch"]),
+                        r["in_solid"], r["on_surface"], r["free_in_solid"],
+                        "" if r["mismatch"] is None else int(r["mismatch"]),
                         f"{r['secs_t1']:.1f}", "; ".join(r["problems"])])
 
     rows = OrderedDict()
@@ -257,12 +262,14 @@ def write_outputs(out, runs, worlds, args):
              "the observable surface held occupied (harmex_soak_check), min over the row's "
              "runs; unreachable valid/invalid: the given-up cells still unknown are all "
              "unobservable / some are observable; in solid: path samples inside a true "
-             "solid (on surface: samples on a solid's face or edge, not failures); threads: metrics.json differs with 1 and 2 OpenMP threads "
+             "solid (on surface: samples on a solid's face or edge, not failures); free in "
+             "solid: cells inside a true solid that map.bt holds free; threads: "
+             "metrics.json differs with 1 and 2 OpenMP threads "
              "(pairs compared).", "",
              "| kind | planner | mode | runs | complete | unreachable (valid/invalid) | "
-             "max_scans | other | in solid | on surface | min coverage | threads (differ/pairs) | "
-             "mean scans |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "max_scans | other | in solid | on surface | free in solid | min coverage | "
+             "threads (differ/pairs) | mean scans |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for (kind, planner, mode), rs in rows.items():
         n = len(rs)
         complete = sum(r["termination"] == "complete" for r in rs)
@@ -272,13 +279,15 @@ def write_outputs(out, runs, worlds, args):
         other = n - complete - valid - invalid - max_scans
         in_solid = sum(r["in_solid"] for r in rs)
         on_surface = sum(r["on_surface"] for r in rs)
+        free_in_solid = sum(r["free_in_solid"] for r in rs)
         cov = min(r["coverage"] for r in rs)
         pairs = [r for r in rs if r["mismatch"] is not None]
         differ = sum(r["mismatch"] for r in pairs)
         scans = [r["metrics"]["scans"] for r in rs if r["metrics"]]
         mean_scans = sum(scans) / len(scans) if scans else float("nan")
         lines.append(f"| {kind} | {planner} | {mode} | {n} | {complete} | {valid}/{invalid} | "
-                     f"{max_scans} | {other} | {in_solid} | {on_surface} | {cov:.4f} | {differ}/{len(pairs)} | "
+                     f"{max_scans} | {other} | {in_solid} | {on_surface} | {free_in_solid} | {cov:.4f} | "
+                     f"{differ}/{len(pairs)} | "
                      f"{mean_scans:.0f} |")
     table = "\n".join(lines) + "\n"
     with open(os.path.join(out, "soak.md"), "w") as f:

@@ -276,6 +276,7 @@ const std::vector<Setting>& settings() {
       HARMEX_KEY(explorer.map.clamp_max),
       HARMEX_KEY(explorer.map.occupancy_threshold),
       HARMEX_KEY(explorer.map.discretize),
+      HARMEX_KEY(explorer.map.min_clear_chord_fraction),
       HARMEX_KEY(camera.width),
       HARMEX_KEY(camera.height),
       HARMEX_KEY(camera.hfov_deg),

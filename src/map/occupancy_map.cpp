@@ -4,8 +4,10 @@
 #include <octomap/octomap.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "harmex/core/error.hpp"
@@ -22,6 +24,65 @@ bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 octomap::point3d to_octo(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+
+/// Whether the beam o + t d (t in [0, 1]) runs at least min_chord_m (in units of |d|) through
+/// the voxel `key`, which OctoMap's traversal entered from `before` and left for `after`
+/// (one key step before it; `after` may be anything). A voxel entered and left along the same
+/// axis holds a chord of at least a voxel's edge; one where the beam turns may be touched only
+/// at an edge.
+bool holds_chord(const octomap::OcTree& tree, const octomap::point3d& o, const octomap::point3d& d,
+                 const octomap::OcTreeKey& before, const octomap::OcTreeKey& key,
+                 const octomap::OcTreeKey& after, double min_chord_m) {
+  auto axis_of = [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
+    return a[0] != b[0] ? 0 : (a[1] != b[1] ? 1 : 2);
+  };
+  const int in = axis_of(before, key);
+  const int out = axis_of(key, after);
+  int steps = 0;
+  for (int a = 0; a < 3; ++a) steps += std::abs(int(key[a]) - int(after[a]));
+  // The traversal stopped short of the end voxel (OctoMap's float rounding): no face to cross.
+  if (in == out || steps != 1) return true;
+  // The shared face's coordinate, and where along the beam (t) it is crossed.
+  auto crossing = [&](int axis, const octomap::OcTreeKey& from, const octomap::OcTreeKey& to) {
+    const double face = 0.5 * (tree.keyToCoord(from[axis]) + tree.keyToCoord(to[axis]));
+    return (face - double(o(axis))) / double(d(axis));
+  };
+  const double t_in = crossing(in, before, key);
+  const double t_out = crossing(out, key, after);
+  return (t_out - t_in) * double(d.norm()) >= min_chord_m;
+}
+
+/// OctoMap's OccupancyOcTreeBase::computeUpdate (no bounding box), with the voxels that a
+/// beam only touches at an edge or corner (chord under min_chord_m) not cleared; with
+/// min_chord_m = 0 the same sets as OctoMap's. Occupied wins over free within a scan (Eq. 13).
+void compute_update(const octomap::OcTree& tree, const octomap::Pointcloud& cloud,
+                    const octomap::point3d& origin, double max_range_m, double min_chord_m,
+                    octomap::KeySet& free_cells, octomap::KeySet& occupied_cells) {
+  octomap::KeyRay ray;
+  for (const octomap::point3d& p : cloud) {
+    const bool within = max_range_m < 0.0 || (p - origin).norm() <= max_range_m;
+    const octomap::point3d end =
+        within ? p : origin + (p - origin).normalized() * static_cast<float>(max_range_m);
+    if (tree.computeRayKeys(origin, end, ray)) {
+      octomap::OcTreeKey end_key;
+      const bool has_end = tree.coordToKeyChecked(end, end_key);
+      const auto first = ray.begin();
+      const auto last = ray.end();
+      for (auto it = first; it != last; ++it) {
+        const auto next = std::next(it);
+        const bool keep = min_chord_m <= 0.0 || it == first || (next == last && !has_end) ||
+                          holds_chord(tree, origin, end - origin, *std::prev(it), *it,
+                                      next == last ? end_key : *next, min_chord_m);
+        if (keep) free_cells.insert(*it);
+      }
+    }
+    octomap::OcTreeKey key;
+    if (within && tree.coordToKeyChecked(p, key)) occupied_cells.insert(key);
+  }
+  for (auto it = free_cells.begin(); it != free_cells.end();) {
+    it = occupied_cells.count(*it) != 0 ? free_cells.erase(it) : std::next(it);
+  }
 }
 
 /// OctoMap's header reader (protected in AbstractOcTree): "id", "size", "res" up to "data".
@@ -183,6 +244,10 @@ void MapParams::validate() const {
   }
   if (!in_unit(occupancy_threshold)) {
     throw InvalidArgument("map: occupancy_threshold must be in (0, 1)");
+  }
+  if (!(std::isfinite(min_clear_chord_fraction) && min_clear_chord_fraction >= 0.0 &&
+        min_clear_chord_fraction < 0.5)) {
+    throw InvalidArgument("map: min_clear_chord_fraction must be in [0, 0.5)");
   }
 }
 
@@ -367,8 +432,9 @@ IntegrationStats OccupancyMap::integrate_cloud(const std::vector<Eigen::Vector3d
   // within one scan, and beams beyond max range clear free space only.
   octomap::KeySet free_cells;
   octomap::KeySet occupied_cells;
-  tree_->computeUpdate(cloud, to_octo(origin), free_cells, occupied_cells,
-                       max_range_m > 0.0 ? max_range_m : -1.0);
+  compute_update(*tree_, cloud, to_octo(origin), max_range_m > 0.0 ? max_range_m : -1.0,
+                 params_.min_clear_chord_fraction * tree_->getResolution(), free_cells,
+                 occupied_cells);
   for (const auto& key : free_cells) tree_->updateNode(key, false);
   for (const auto& key : occupied_cells) tree_->updateNode(key, true);
   stats.free_updates = free_cells.size();

@@ -272,6 +272,45 @@ TEST(OccupancyMap, ABeamShorterThanAMicrometreIsSkipped) {
   EXPECT_EQ(map.num_leaves(), 0u);
 }
 
+// A beam from a cell centre along the cell diagonal runs through a cell corner at every
+// step. OctoMap's traversal steps one axis at a time, so it visits one of the two cells beside
+// each corner, which the beam only touches (the cave seed 2 bug: such a cell was a wall's).
+TEST(OccupancyMap, ABeamThroughVoxelCornersClearsOnlyTheVoxelsItRunsThrough) {
+  const Eigen::Vector3d origin(0.5, 0.5, 0.1);
+  // The hit, pushed 1 mm on along the beam, as the simulated camera reports it.
+  const Eigen::Vector3d hit =
+      Eigen::Vector3d(0.2, 0.2, 0.1) - 1e-3 * Eigen::Vector3d(1, 1, 0).normalized();
+  auto touched = [](const OccupancyMap& map) {
+    int free = 0;
+    for (const Eigen::Vector3d& c :
+         {Eigen::Vector3d(0.3, 0.5, 0.1), Eigen::Vector3d(0.5, 0.3, 0.1),
+          Eigen::Vector3d(0.1, 0.3, 0.1), Eigen::Vector3d(0.3, 0.1, 0.1)}) {
+      free += map.state_at(c) == CellState::kFree ? 1 : 0;
+    }
+    return free;
+  };
+  OccupancyMap map;
+  const IntegrationStats stats = map.integrate_cloud({hit}, origin, -1);
+  EXPECT_EQ(stats.free_updates, 2u);  // the origin's cell and (0.3, 0.3)
+  EXPECT_EQ(map.state_at({0.5, 0.5, 0.1}), CellState::kFree);
+  EXPECT_EQ(map.state_at({0.3, 0.3, 0.1}), CellState::kFree);
+  EXPECT_EQ(map.state_at({0.1, 0.1, 0.1}), CellState::kOccupied);
+  EXPECT_EQ(touched(map), 0);
+
+  MapParams octomaps;  // OctoMap's own update clears a touched cell at each corner
+  octomaps.min_clear_chord_fraction = 0.0;
+  OccupancyMap theirs(octomaps);
+  EXPECT_EQ(theirs.integrate_cloud({hit}, origin, -1).free_updates, 4u);
+  EXPECT_EQ(touched(theirs), 2);
+
+  // A beam that cuts a cell's corner by more than the chord (0.01 of 0.2 m) still clears it:
+  // this one crosses x = 0.4 at y = 0.405, 7 mm through the corner of the cell at (0.3, 0.5).
+  OccupancyMap cut;
+  cut.integrate_cloud({{0.1, 0.12, 0.1}}, origin, -1);
+  EXPECT_EQ(cut.state_at({0.3, 0.5, 0.1}), CellState::kFree);
+  EXPECT_EQ(cut.state_at({0.5, 0.3, 0.1}), CellState::kUnknown);
+}
+
 TEST(OccupancyMap, PointsOutsideTheTreeClearUpToTheRangeOrAreSkipped) {
   OccupancyMap map;  // 0.2 m cells: the tree reaches +-6553.6 m
   const IntegrationStats ranged = map.integrate_cloud({{1e17, 0.1, 0.1}}, {0.1, 0.1, 0.1}, 2.0);

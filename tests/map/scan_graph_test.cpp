@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include "harmex/core/error.hpp"
 #include "harmex/map/dense_grid.hpp"
@@ -37,6 +38,7 @@ TEST_P(ScanGraphMatches, OctomapGraph2tree) {
   MapParams params;
   params.resolution_m = 0.1;
   params.discretize = discretize;
+  params.min_clear_chord_fraction = 0.0;  // OctoMap's insertion exactly
   OccupancyMap ours(params);
   const ScanGraphStats stats = integrate_scan_graph(ours, graph, 8.0);
   EXPECT_EQ(stats.scans, 1u);
@@ -62,6 +64,27 @@ TEST_P(ScanGraphMatches, OctomapGraph2tree) {
   EXPECT_GT(a.count(CellState::kOccupied), 1000u);
   EXPECT_GT(a.count(CellState::kFree), 10000u);
   EXPECT_EQ(a.cells(), b.cells());
+
+  // With the default, a beam does not clear the voxels it only touches at an edge or corner:
+  // the same occupied voxels, and the free ones less a few that graph2tree's beams graze.
+  params.min_clear_chord_fraction = MapParams{}.min_clear_chord_fraction;
+  OccupancyMap strict(params);
+  integrate_scan_graph(strict, graph, 8.0);
+  const DenseGrid c = extract_grid(strict);
+  ASSERT_EQ(c.dims(), b.dims());
+  std::size_t grazed = 0;
+  for (std::size_t i = 0; i < c.cells().size(); ++i) {
+    const CellState ours_state = c.cells()[i];
+    const CellState ref_state = b.cells()[i];
+    if (ours_state == ref_state) continue;
+    EXPECT_EQ(ref_state, CellState::kFree) << "voxel " << i;
+    EXPECT_EQ(ours_state, CellState::kUnknown) << "voxel " << i;
+    ++grazed;
+  }
+  std::cout << "voxels graph2tree clears by a graze: " << grazed << " of "
+            << b.count(CellState::kFree) << " free\n";
+  // Rays to voxel centres (discretised) run through voxel edges far more often.
+  EXPECT_LT(grazed, b.count(CellState::kFree) / (discretize ? 200 : 1000));
   std::filesystem::remove_all(dir);
 }
 

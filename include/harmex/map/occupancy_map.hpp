@@ -46,6 +46,16 @@ struct MapParams {
   /// two_floors (paper_room 95 against 132), leaving 0.01-0.15 % of the surface unmapped
   /// where the exact insertion mapped all of it.
   bool discretize = false;
+  /// A beam clears a voxel only where its chord through the voxel is at least this fraction
+  /// of the voxel's edge. OctoMap's traversal steps one axis at a time, so a beam through a
+  /// voxel edge or corner visits one of the voxels it only touches, chosen by float rounding:
+  /// the simulated camera at a cell centre, on grid-aligned walls, looks exactly through a
+  /// wall's seam along a pixel diagonal, and its hits, pushed 1 mm into the surface
+  /// (sim::kSurfaceBias_m), clip the solid voxels beside a corner. Both cleared wall voxels:
+  /// cave seed 2, 3D, 6 of 22,936 solid voxels free, and the robot then drove into them.
+  /// 0.01 (2 mm at 0.2 m) is above that push and far below any sensor's noise. 0 gives
+  /// OctoMap's insertPointCloud exactly (graph2tree).
+  double min_clear_chord_fraction = 0.01;
 
   /// Throws InvalidArgument naming the field.
   void validate() const;

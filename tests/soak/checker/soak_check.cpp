@@ -3,6 +3,8 @@
 // run folders explored on it, one JSON line per run on stdout:
 // - path_in_solid: path.csv samples inside a true solid (sim::World::is_inside_solid, and
 //   not on its surface: path_on_surface counts the samples that touch a face or edge);
+// - map_free_in_solid: cells of the ground truth's grid inside a true solid that map.bt
+//   holds free (a beam that cleared a wall's voxel; the path can follow such a cell);
 // - the observable surface: the ground truth's surface cells some candidate view of the
 //   offline oracle sees (oracle/visibility.hpp: the camera's rays cast from the reachable
 //   free cells, every yaw and pitch of the fan), and the fraction of them map.bt holds
@@ -163,6 +165,19 @@ int run(const Options& o) {
       }
     }
     const harmex::map::OccupancyMap map = harmex::map::OccupancyMap::load(dir + "/map.bt");
+    std::size_t free_in_solid = 0;
+    const Eigen::Vector3i& dims = truth.dims();
+    for (int z = 0; z < dims.z(); ++z) {
+      for (int y = 0; y < dims.y(); ++y) {
+        for (int x = 0; x < dims.x(); ++x) {
+          const Eigen::Vector3i k = truth.min_index() + Eigen::Vector3i(x, y, z);
+          if ((truth.flags(k) & GroundTruth::kSolid) &&
+              map.state_at(truth.center(k)) == harmex::map::CellState::kFree) {
+            ++free_in_solid;
+          }
+        }
+      }
+    }
     std::size_t observable_unseen = 0;
     for (const auto& c : truth.unseen_surface(map)) {
       const std::int32_t id = cells.id_of(truth.index_of(c));
@@ -197,10 +212,10 @@ int run(const Options& o) {
         "\"surface_cells\": %zu, \"observable_surface\": %zu, \"observable_unseen\": %zu, "
         "\"observable_fraction\": %.6f, \"given_up\": %zu, \"given_up_unknown\": %zu, "
         "\"given_up_unobservable_solid\": %zu, \"given_up_observable\": %zu, "
-        "\"candidate_views\": %zu, \"first_in_solid\": %s}\n",
+        "\"candidate_views\": %zu, \"first_in_solid\": %s, \"map_free_in_solid\": %zu}\n",
         dir.c_str(), samples, in_solid, on_surface, truth.surface_cells(), observable,
         observable_unseen, fraction, given_up, still_unknown, interior, observable_given_up,
-        views.size(), first_in_solid.c_str());
+        views.size(), first_in_solid.c_str(), free_in_solid);
   }
   return 0;
 }
