@@ -1,13 +1,16 @@
 #!/usr/bin/python3
 """Turns a harmex bench folder into comparison figures, written into it.
 
-usage: plot_bench.py BENCH [--dpi N]
+usage: plot_bench.py BENCH [--dpi N] [--worlds A,B,...] [--oracle DIR]
 
   BENCH/coverage_vs_path.png  surface coverage against path length, one curve per planner:
                               the median over runs (starts x seeds) with the 10-90 % band,
                               each run's trace interpolated onto a common path-length axis
                               (a finished run holds its final coverage); a dot where each
-                              run ended. One panel per world.
+                              run ended. One panel per world. With --oracle DIR, the
+                              offline oracle's tour too (DIR/<world>.json, `harmex oracle
+                              --json`): the surface its start scan and each view of its
+                              tour see against the tour's length, a dashed step line.
   BENCH/path_length_box.png   path length per planner and world as box plots (median,
                               quartiles, whiskers to 1.5 IQR) over the runs that ended
                               `complete`, every run a dot.
@@ -17,11 +20,13 @@ usage: plot_bench.py BENCH [--dpi N]
                               paper's Fig. 4).
 
 Reads BENCH/runs.csv (columns world, planner, seed, start_x, ...) and the run folders under
-BENCH/runs, matched by the world, planner, seed and start in their metrics.json. A missing BENCH or runs.csv is a usage error: one line on stderr, exit
+BENCH/runs, matched by the world, planner, seed and start in their metrics.json. --worlds
+keeps only the worlds named (comma-separated). A missing BENCH or runs.csv is a usage error: one line on stderr, exit
 status 2. Runs without trace.csv or path.csv are left out with a warning.
 """
 
 import glob
+import json
 import math
 import os
 import sys
@@ -36,11 +41,12 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 PROG = "plot_bench.py"
-USAGE = "plot_bench.py BENCH [--dpi N]"
+USAGE = "plot_bench.py BENCH [--dpi N] [--worlds A,B,...] [--oracle DIR]"
 
 
 def main(argv):
-    parser = hp.OneLineArgParser(PROG, USAGE, {"dpi": (int, hp.DPI)})
+    parser = hp.OneLineArgParser(PROG, USAGE, {"dpi": (int, hp.DPI), "worlds": (str, ""),
+                                               "oracle": (str, "")})
     bench, opts = parser.parse(argv)
     if not os.path.isdir(bench):
         raise hp.UsageError(f"{bench}: no such bench folder (usage: {USAGE})")
@@ -52,10 +58,18 @@ def main(argv):
     runs = load_runs(bench, runs_csv)
     if not runs:
         raise hp.DataError(f"{runs_csv}: no runs listed")
+    if opts["worlds"]:
+        keep = [w for w in opts["worlds"].split(",") if w]
+        missing = [w for w in keep if all(r["world"] != w for r in runs)]
+        if missing:
+            raise hp.UsageError(f"--worlds: {missing[0]} is not in {runs_csv}")
+        runs = [r for r in runs if r["world"] in keep]
+    if opts["oracle"] and not os.path.isdir(opts["oracle"]):
+        raise hp.UsageError(f"--oracle: {opts['oracle']}: no such folder")
     worlds = list(dict.fromkeys(r["world"] for r in runs))
     planners = list(dict.fromkeys(r["planner"] for r in runs))
     errors = []
-    jobs = [lambda: plot_coverage(bench, runs, worlds, planners),
+    jobs = [lambda: plot_coverage(bench, runs, worlds, planners, opts["oracle"]),
             lambda: plot_path_boxes(bench, runs, worlds, planners)]
     jobs += [lambda w=w: plot_paths(bench, runs, w, planners) for w in worlds]
     for job in jobs:
@@ -139,7 +153,27 @@ def value(run, key):
 # ----------------------------------------------------------------------------- coverage
 
 
-def plot_coverage(bench, runs, worlds, planners):
+def oracle_curve(oracle_dir, world):
+    """(path_m, surface %) after the oracle's start scan and each view of its tour, or None."""
+    path = os.path.join(oracle_dir, f"{world}.json")
+    if not oracle_dir or not os.path.isfile(path):
+        return None
+    try:
+        with open(path) as f:
+            o = json.load(f)
+        total = float(o["surface_cells"])
+        seen = float(o["start_scan_cells"])
+        xs, ys = [0.0], [100.0 * seen / total]
+        for view in o["tour"]:
+            seen += float(view["new_cells"])
+            xs.append(float(view["path_m"]))
+            ys.append(100.0 * seen / total)
+    except (OSError, ValueError, KeyError, TypeError, ZeroDivisionError) as e:
+        raise hp.DataError(f"{path}: not a harmex oracle --json file ({e})")
+    return np.asarray(xs), np.asarray(ys)
+
+
+def plot_coverage(bench, runs, worlds, planners, oracle_dir=""):
     n = len(worlds)
     ncols = min(3, n)
     nrows = int(math.ceil(n / ncols))
@@ -164,6 +198,11 @@ def plot_coverage(bench, runs, worlds, planners):
             if ok.any():
                 curves.setdefault(run["planner"], []).append((L[ok], cov[ok]))
         lmax = max((c[0][-1] for cs in curves.values() for c in cs), default=0.0)
+        oracle = oracle_curve(oracle_dir, world)
+        if oracle is not None:
+            ax.step(oracle[0], oracle[1], where="post", color="k", lw=1.6, ls="--",
+                    label=f"oracle tour ({oracle[0][-1]:.0f} m, {len(oracle[0]) - 1} views)")
+            lmax = max(lmax, float(oracle[0][-1]))
         grid = np.linspace(0.0, max(lmax, 1e-6), 400)
         for planner in planners:
             if planner not in curves:

@@ -200,6 +200,39 @@ def check_run_figures(chk, plot_run_py, run_dir, fields, env, c):
               f"{os.path.basename(run_dir)}: field PNGs {made}, want one per snapshot {fields}")
 
 
+def check_oracle_overlay(chk, harmex, scripts, bench_dir, env):
+    """plot_bench.py --worlds tiny_room --oracle DIR: the oracle's tour drawn from a real
+    `harmex oracle --json` (a cheap 2D one); a world or folder that is not there: exit 2."""
+    oracle_dir = os.path.join(bench_dir, "oracle")
+    os.makedirs(oracle_dir, exist_ok=True)
+    rc, out, err = run([harmex, "oracle", "--world", TINY_ROOM, "--2d", "--ray-stride", "4",
+                        "--view-spacing", "1.0", "--json"], env)
+    chk.check(rc == 0, f"harmex oracle: exit {rc}: {err.strip()}")
+    with open(os.path.join(oracle_dir, "tiny_room.json"), "w") as f:
+        f.write(out)
+    import matplotlib.image as mpimg
+
+    png = os.path.join(bench_dir, "coverage_vs_path.png")
+    plot_bench_py = os.path.join(scripts, "plot_bench.py")
+    black = {}
+    for extra in ([], ["--oracle", oracle_dir]):
+        os.remove(png)
+        rc, _, err = run([sys.executable, plot_bench_py, bench_dir, "--worlds", "tiny_room",
+                          *extra], env)
+        chk.check(rc == 0, f"plot_bench.py --worlds tiny_room {extra}: exit {rc}: {err.strip()}")
+        check_png(chk, png)
+        if os.path.isfile(png):
+            black[bool(extra)] = colour_fraction(mpimg.imread(png), (0, 0, 0))
+    if len(black) == 2:  # the text is black in both; the tour's line only with --oracle
+        chk.check(black[True] > black[False] + 5e-4,
+                  f"coverage_vs_path.png: black {100 * black[True]:.3f} % with the oracle, "
+                  f"{100 * black[False]:.3f} % without")
+    for args in (["--worlds", "nope"], ["--oracle", os.path.join(bench_dir, "nope")]):
+        rc, _, err = run([sys.executable, plot_bench_py, bench_dir, *args], env)
+        lines = [ln for ln in err.splitlines() if ln.strip()]
+        chk.check(rc == 2 and len(lines) == 1, f"plot_bench.py {args}: exit {rc}, stderr {lines}")
+
+
 def check_usage_errors(chk, scripts, root, env):
     """Usage errors: one line on stderr, exit status 2."""
     plot_run_py = os.path.join(scripts, "plot_run.py")
@@ -254,6 +287,7 @@ def run_checks(chk, harmex, scripts, root, env):
         for w in BENCH_WORLD_NAMES:
             check_png(chk, os.path.join(bench_dir, f"paths_{w}.png"),
                       [("start marker", c["start"], 2e-5)])
+        check_oracle_overlay(chk, harmex, scripts, bench_dir, env)
 
     check_usage_errors(chk, scripts, root, env)
 
