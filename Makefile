@@ -44,8 +44,9 @@ bench: build
 	scripts/run-bench $(BUILD_DIR)
 
 # The full evaluation: shipped worlds and the procedural test set from many starts, and
-# Table I under the paper's preset (hours on 2 cores; HARMEX_BENCH_EMIT=DIR writes the job
-# lines for GNU parallel or Slurm instead, see scripts/run-bench-full).
+# Table I under the paper's preset (on this 2-core machine, two runs at a time: the shipped
+# worlds' 175 runs 12.5 min, the test set's 300 runs 13.5 min; HARMEX_BENCH_EMIT=DIR writes the
+# job lines for GNU parallel or Slurm instead, see scripts/run-bench-full).
 bench-full: build
 	scripts/run-bench-full $(BUILD_DIR)
 
