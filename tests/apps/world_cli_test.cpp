@@ -164,6 +164,29 @@ TEST(WorldGenerateCli, WritesAWorldThatChecksCleanAndTheSameTwice) {
   fs::remove_all(dir);
 }
 
+TEST(WorldGenerateCli, EveryKindAndSeedChecksCleanAndIsTheSameFileTwice) {
+  const fs::path dir = harmex::testing::temp_dir("world_generate_kinds");
+  for (harmex::sim::WorldKind kind : harmex::sim::world_kinds()) {
+    for (const char* seed : {"1", "2"}) {
+      const std::string name = std::string(harmex::sim::to_string(kind)) + "-" + seed;
+      SCOPED_TRACE(name);
+      const std::string a = (dir / (name + "-a.yaml")).string();
+      const std::string b = (dir / (name + "-b.yaml")).string();
+      const std::string args =
+          std::string("world generate --kind ") + harmex::sim::to_string(kind) + " --seed " + seed;
+      ASSERT_EQ(harmex(args + " --out " + a).exit_code, 0);
+      ASSERT_EQ(harmex(args + " --out " + b).exit_code, 0);
+      const std::string bytes = harmex::testing::read_text(a);
+      EXPECT_FALSE(bytes.empty());
+      EXPECT_EQ(harmex::testing::read_text(b), bytes);
+      const CliRun check = harmex("world check " + a);
+      EXPECT_EQ(check.exit_code, 0) << check.output;
+      EXPECT_EQ(check.output.find("note:"), std::string::npos) << check.output;
+    }
+  }
+  fs::remove_all(dir);
+}
+
 TEST(WorldGenerateCli, WritesEveryKindOfASet) {
   const fs::path dir = harmex::testing::temp_dir("world_generate_set");
   const CliRun r = harmex("world generate --set test --out-dir " + (dir / "test").string());
