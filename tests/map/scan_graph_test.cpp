@@ -11,6 +11,7 @@
 #include "harmex/core/error.hpp"
 #include "harmex/map/dense_grid.hpp"
 #include "test_data.hpp"
+#include "test_files.hpp"
 
 namespace harmex::map {
 namespace {
@@ -25,9 +26,8 @@ TEST_P(ScanGraphMatches, OctomapGraph2tree) {
   // scripts/install-deps installs octomap-tools.
   ASSERT_EQ(std::system("command -v graph2tree >/dev/null 2>&1"), 0)
       << "graph2tree (octomap-tools) is not installed";
-  const auto dir = std::filesystem::temp_directory_path() /
-                   (std::string("harmex_graph2tree") + (discretize ? "_discrete" : ""));
-  std::filesystem::create_directories(dir);
+  // This process's own folder: a build and a sanitizer build run side by side do not share it.
+  const auto dir = harmex::testing::temp_dir(discretize ? "graph2tree_discrete" : "graph2tree");
   const std::string out = (dir / "ref.bt").string();
   const std::string cmd = "graph2tree -i '" + graph + "' -o '" + out + "' -res 0.1 -m 8" +
                           (discretize ? " -discretize" : "") + " >/dev/null 2>&1";
