@@ -5,7 +5,8 @@
 // discretised insertion, MapParams::discretize), on paper_room from its start pose: a run's
 // first scan. Prints the time ratios 512 x 384 / 128 x 96 (the baseline) for sense and for
 // each insertion, and how far the discretised map of that scan is from the exact one, cell
-// by cell.
+// by cell. The exact insertion is timed also with OctoMap's own update
+// (min_clear_chord_fraction 0), so the chord rule's cost is a ratio in the same run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -39,10 +40,11 @@ struct Fixture {
     c.height = width * 3 / 4;
     return c;
   }
-  map::MapParams map_params(bool discretize) const {
+  map::MapParams map_params(bool discretize, bool chord_rule = true) const {
     map::MapParams p;
     p.resolution_m = spec.resolution_m;
     p.discretize = discretize;
+    if (!chord_rule) p.min_clear_chord_fraction = 0.0;
     return p;
   }
   /// The start pose's depth image at `width` (rendered once).
@@ -76,7 +78,7 @@ void BM_Integrate(benchmark::State& state) {
   const sim::CameraParams c = f.camera(width);
   const DepthImage& depth = f.image(width);
   const PinholeIntrinsics k = c.intrinsics();
-  const map::MapParams params = f.map_params(state.range(1) != 0);
+  const map::MapParams params = f.map_params(state.range(1) != 0, state.range(2) != 0);
   map::OccupancyMap map(params);
   map::IntegrationStats s;
   for (auto _ : state) {
@@ -97,8 +99,8 @@ BENCHMARK(BM_Sense)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Integrate)
-    ->ArgNames({"width", "discretize"})
-    ->ArgsProduct({{kSmall, kLarge}, {0, 1}})
+    ->ArgNames({"width", "discretize", "chord_rule"})
+    ->ArgsProduct({{kSmall, kLarge}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -126,9 +128,9 @@ class Recorder : public benchmark::ConsoleReporter {
 std::string sense_name(int width) {
   return "BM_Sense/width:" + std::to_string(width) + "/real_time";
 }
-std::string integrate_name(int width, bool discretize) {
+std::string integrate_name(int width, bool discretize, bool chord_rule = true) {
   return "BM_Integrate/width:" + std::to_string(width) + "/discretize:" + (discretize ? "1" : "0") +
-         "/real_time";
+         "/chord_rule:" + (chord_rule ? "1" : "0") + "/real_time";
 }
 
 void print_ratio(const char* what, double small_ms, double large_ms) {
@@ -202,6 +204,14 @@ int main(int argc, char** argv) {
   const double merged = rec.at(integrate_name(kLarge, true));
   if (exact > 0.0 && merged > 0.0) {
     std::printf("  discretised / exact at 512x384: %.3f\n", merged / exact);
+  }
+  for (int width : {kSmall, kLarge}) {
+    const double with_rule = rec.at(integrate_name(width, false, true));
+    const double octomaps = rec.at(integrate_name(width, false, false));
+    if (with_rule > 0.0 && octomaps > 0.0) {
+      std::printf("  exact, the chord rule / OctoMap's own update at %dx%d: %.3f\n", width,
+                  width * 3 / 4, with_rule / octomaps);
+    }
   }
   std::printf("that scan's map, discretised against exact:\n");
   print_map_difference(kSmall);

@@ -26,31 +26,46 @@ octomap::point3d to_octo(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
-/// Whether the beam o + t d (t in [0, 1]) runs at least min_chord_m (in units of |d|) through
-/// the voxel `key`, which OctoMap's traversal entered from `before` and left for `after`
-/// (one key step before it; `after` may be anything). A voxel entered and left along the same
-/// axis holds a chord of at least a voxel's edge; one where the beam turns may be touched only
-/// at an edge.
-bool holds_chord(const octomap::OcTree& tree, const octomap::point3d& o, const octomap::point3d& d,
-                 const octomap::OcTreeKey& before, const octomap::OcTreeKey& key,
-                 const octomap::OcTreeKey& after, double min_chord_m) {
+/// A beam o + t d, t in [0, 1], as holds_chord reads it: per axis the inverse of d (0 where
+/// d is 0: the traversal never steps along that axis) and the length |d|, once per beam.
+struct Beam {
+  Eigen::Vector3d origin;
+  Eigen::Vector3d inverse_direction;
+  double length_m = 0.0;
+};
+
+Beam beam_of(const octomap::point3d& o, const octomap::point3d& end) {
+  Beam b;
+  b.origin = Eigen::Vector3d(o.x(), o.y(), o.z());
+  const Eigen::Vector3d d = Eigen::Vector3d(end.x(), end.y(), end.z()) - b.origin;
+  for (int a = 0; a < 3; ++a) b.inverse_direction[a] = d[a] != 0.0 ? 1.0 / d[a] : 0.0;
+  b.length_m = d.norm();
+  return b;
+}
+
+/// Whether the beam runs at least min_chord_m metres through the voxel `key`, which OctoMap's
+/// traversal entered from `before` (one key step away) and left for `after` (the next key, or
+/// the end voxel). A voxel entered and left along the same axis holds a chord of at least a
+/// voxel's edge; one where the beam turns may be touched only at an edge or corner.
+bool holds_chord(const octomap::OcTree& tree, const Beam& beam, const octomap::OcTreeKey& before,
+                 const octomap::OcTreeKey& key, const octomap::OcTreeKey& after,
+                 double min_chord_m) {
   auto axis_of = [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
     return a[0] != b[0] ? 0 : (a[1] != b[1] ? 1 : 2);
   };
   const int in = axis_of(before, key);
   const int out = axis_of(key, after);
+  if (in == out) return true;
   int steps = 0;
   for (int a = 0; a < 3; ++a) steps += std::abs(int(key[a]) - int(after[a]));
   // The traversal stopped short of the end voxel (OctoMap's float rounding): no face to cross.
-  if (in == out || steps != 1) return true;
-  // The shared face's coordinate, and where along the beam (t) it is crossed.
+  if (steps != 1) return true;
+  // Where along the beam (t) it crosses the face two voxels share.
   auto crossing = [&](int axis, const octomap::OcTreeKey& from, const octomap::OcTreeKey& to) {
     const double face = 0.5 * (tree.keyToCoord(from[axis]) + tree.keyToCoord(to[axis]));
-    return (face - double(o(axis))) / double(d(axis));
+    return (face - beam.origin[axis]) * beam.inverse_direction[axis];
   };
-  const double t_in = crossing(in, before, key);
-  const double t_out = crossing(out, key, after);
-  return (t_out - t_in) * double(d.norm()) >= min_chord_m;
+  return (crossing(out, key, after) - crossing(in, before, key)) * beam.length_m >= min_chord_m;
 }
 
 /// OctoMap's OccupancyOcTreeBase::computeUpdate (no bounding box), with the voxels that a
@@ -67,12 +82,13 @@ void compute_update(const octomap::OcTree& tree, const octomap::Pointcloud& clou
     if (tree.computeRayKeys(origin, end, ray)) {
       octomap::OcTreeKey end_key;
       const bool has_end = tree.coordToKeyChecked(end, end_key);
+      const Beam beam = beam_of(origin, end);
       const auto first = ray.begin();
       const auto last = ray.end();
       for (auto it = first; it != last; ++it) {
         const auto next = std::next(it);
         const bool keep = min_chord_m <= 0.0 || it == first || (next == last && !has_end) ||
-                          holds_chord(tree, origin, end - origin, *std::prev(it), *it,
+                          holds_chord(tree, beam, *std::prev(it), *it,
                                       next == last ? end_key : *next, min_chord_m);
         if (keep) free_cells.insert(*it);
       }
