@@ -21,8 +21,9 @@ usage: plot_bench.py BENCH [--dpi N] [--worlds A,B,...] [--oracle DIR]
 
 Reads BENCH/runs.csv (columns world, planner, seed, start_x, ...) and the run folders under
 BENCH/runs, matched by the world, planner, seed and start in their metrics.json. --worlds
-keeps only the worlds named (comma-separated). A missing BENCH or runs.csv is a usage error: one line on stderr, exit
-status 2. Runs without trace.csv or path.csv are left out with a warning.
+keeps only the worlds named (comma-separated). A missing BENCH or runs.csv, a world not in
+it or a missing --oracle folder is a usage error: one line on stderr, exit status 2. Runs
+without trace.csv or path.csv are left out with a warning.
 """
 
 import glob
