@@ -286,6 +286,14 @@ Coverage GroundTruth::coverage(const map::OccupancyMap& map) const {
   return c;
 }
 
+std::size_t GroundTruth::solid_cells_held_free(const map::OccupancyMap& map) const {
+  std::size_t n = 0;
+  visit_known(map, [&](std::size_t i, bool occupied) {
+    if (!occupied && (flags_[i] & kSolid)) ++n;
+  });
+  return n;
+}
+
 std::vector<Eigen::Vector3d> GroundTruth::unseen_surface(const map::OccupancyMap& map) const {
   std::vector<std::uint8_t> seen(flags_.size(), 0);
   visit_known(map, [&](std::size_t i, bool occupied) {

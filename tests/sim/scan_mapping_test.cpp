@@ -26,20 +26,7 @@ std::size_t solid_cells_cleared(const World& world, const GroundTruth& truth, co
   DepthCamera camera(world, world.spec().camera, 0, 1);
   const Eigen::Isometry3d T = camera_pose(pose.position, pose.yaw_deg, 0.0);
   map.integrate_depth(camera.render(T), camera.intrinsics(), T, world.spec().camera.max_range_m);
-  std::size_t cleared = 0;
-  const Eigen::Vector3i& dims = truth.dims();
-  for (int z = 0; z < dims.z(); ++z) {
-    for (int y = 0; y < dims.y(); ++y) {
-      for (int x = 0; x < dims.x(); ++x) {
-        const Eigen::Vector3i k = truth.min_index() + Eigen::Vector3i(x, y, z);
-        if ((truth.flags(k) & GroundTruth::kSolid) &&
-            map.state_at(truth.center(k)) == map::CellState::kFree) {
-          ++cleared;
-        }
-      }
-    }
-  }
-  return cleared;
+  return truth.solid_cells_held_free(map);
 }
 
 TEST(ScanMapping, BeamsThroughAWallsSeamOrCornerClearNoneOfItsVoxels) {

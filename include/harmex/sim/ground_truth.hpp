@@ -50,6 +50,10 @@ class GroundTruth {
   /// Surface cell centres the map does not hold occupied (to show what was missed).
   std::vector<Eigen::Vector3d> unseen_surface(const map::OccupancyMap& map) const;
 
+  /// Cells inside a solid that the map holds free (a beam cleared a wall's voxel); same
+  /// resolution rule and walk as coverage().
+  std::size_t solid_cells_held_free(const map::OccupancyMap& map) const;
+
   double resolution_m() const { return resolution_m_; }
   /// Lattice index of the first cell; cell (i, j, k) of the grid is lattice min_index + ijk.
   const Eigen::Vector3i& min_index() const { return min_index_; }

@@ -165,19 +165,7 @@ int run(const Options& o) {
       }
     }
     const harmex::map::OccupancyMap map = harmex::map::OccupancyMap::load(dir + "/map.bt");
-    std::size_t free_in_solid = 0;
-    const Eigen::Vector3i& dims = truth.dims();
-    for (int z = 0; z < dims.z(); ++z) {
-      for (int y = 0; y < dims.y(); ++y) {
-        for (int x = 0; x < dims.x(); ++x) {
-          const Eigen::Vector3i k = truth.min_index() + Eigen::Vector3i(x, y, z);
-          if ((truth.flags(k) & GroundTruth::kSolid) &&
-              map.state_at(truth.center(k)) == harmex::map::CellState::kFree) {
-            ++free_in_solid;
-          }
-        }
-      }
-    }
+    const std::size_t free_in_solid = truth.solid_cells_held_free(map);
     std::size_t observable_unseen = 0;
     for (const auto& c : truth.unseen_surface(map)) {
       const std::int32_t id = cells.id_of(truth.index_of(c));
